@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(pkddem VERSION 0.1.0 LANGUAGES CXX)
+
+# pkddem: the USER-PKDDEM LAMMPS plugin (pkddemplugin.so) and its tests.
+# Built against the pinned LAMMPS and MPICH wheels in .venv (scripts/bootstrap.sh makes it).
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(PKDDEM_VENV "${CMAKE_SOURCE_DIR}/.venv" CACHE PATH "virtual environment with the wheels")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB _lammps_pkg "${PKDDEM_VENV}/lib/python3*/site-packages/lammps")
+if(NOT _lammps_pkg)
+  message(FATAL_ERROR "No lammps wheel in ${PKDDEM_VENV}: run scripts/bootstrap.sh")
+endif()
+set(LAMMPS_PACKAGE_DIR "${_lammps_pkg}" CACHE PATH "the lammps wheel's package folder")
+set(MPI_CXX_COMPILER "${PKDDEM_VENV}/bin/mpicxx" CACHE FILEPATH "MPICH wheel's wrapper")
+find_package(MPI REQUIRED COMPONENTS CXX)
+# The wheel's own LAMMPSConfig.cmake points at files the wheel does not ship, so the imported
+# target is declared here from what the wheel does ship: headers and liblammps.so.0.
+add_library(LAMMPS::lammps SHARED IMPORTED)
+set_target_properties(LAMMPS::lammps PROPERTIES
+  IMPORTED_LOCATION "${LAMMPS_PACKAGE_DIR}/liblammps.so.0"
+  INTERFACE_INCLUDE_DIRECTORIES "${LAMMPS_PACKAGE_DIR}/include/lammps"
+  INTERFACE_COMPILE_DEFINITIONS "LAMMPS_SMALLBIG"
+  INTERFACE_LINK_LIBRARIES MPI::MPI_CXX)
+set(PKDDEM_LAMMPS_VERSION_STRING "22 Jul 2025")
+
+add_compile_options(-Wall -Wextra)
+
+# Engine-free physics kernels: no LAMMPS types, unit-tested alone.
+add_library(pkddem_core STATIC
+  src/USER-PKDDEM/core/ssdem_contact.cpp
+  src/USER-PKDDEM/core/ssdem_material.cpp
+  src/USER-PKDDEM/core/contact_history_store.cpp)
+target_include_directories(pkddem_core PUBLIC src/USER-PKDDEM)
+
+# The LAMMPS plugin: LAMMPS loads every file on LAMMPS_PLUGIN_PATH ending in plugin.so.
+configure_file(src/USER-PKDDEM/version_pkddem.h.in version_pkddem.h @ONLY)
+add_library(pkddemplugin MODULE
+  src/USER-PKDDEM/pkddem_plugin.cpp
+  src/USER-PKDDEM/pair_ssdem.cpp
+  src/USER-PKDDEM/fix_ssdem_history.cpp)
+set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
+target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,221 @@
+// pkddem: the soft-sphere contact law of Schwartz, Richardson & Michel (2012), "S12".
+// Engine-free: plain structs in, forces and torques out. See docs/pair_ssdem.md.
+#ifndef PKDDEM_CORE_SSDEM_CONTACT_H
+#define PKDDEM_CORE_SSDEM_CONTACT_H
+
+#include "vec3.h"
+
+#include <cmath>
+
+namespace pkddem {
+
+// What a user specifies for a pair of materials.
+struct SsdemMaterial {
+  double kn = 0.0;     // normal spring constant (force/distance)
+  double kt = 0.0;     // tangential spring constant (force/distance)
+  double en = 1.0;     // normal coefficient of restitution, in (0,1]
+  double et = 1.0;     // tangential coefficient of restitution, in (0,1]
+  double mus = 0.0;    // static friction coefficient
+  double mur = 0.0;    // rolling friction coefficient
+  double mut = 0.0;    // twisting friction coefficient
+};
+
+// Damping ratio zeta of a linear spring-dashpot whose restitution is e: C = 2 zeta sqrt(k mu).
+inline double damping_ratio(double e)
+{
+  const double ln_e = std::log(e);
+  return -ln_e / std::sqrt(M_PI * M_PI + ln_e * ln_e);
+}
+
+// Duration of a contact of the damped linear oscillator (S12 eq. 39 with xi = zeta).
+inline double contact_time(double kn, double en, double reduced_mass)
+{
+  const double zeta = damping_ratio(en);
+  return M_PI * std::sqrt(reduced_mass / kn) / std::sqrt(1.0 - zeta * zeta);
+}
+
+// Per type pair, everything that does not depend on the two particles, precomputed once:
+// dashpot C = factor * sqrt(mu), contact time tau = tau_factor * sqrt(mu).
+struct SsdemParams {
+  double kn = 0.0, kt = 0.0;
+  double cn_factor = 0.0, ct_factor = 0.0, tau_factor = 0.0;
+  double mus = 0.0, mur = 0.0, mut = 0.0;
+
+  SsdemParams() = default;
+  explicit SsdemParams(const SsdemMaterial &m) :
+      kn(m.kn), kt(m.kt), cn_factor(2.0 * damping_ratio(m.en) * std::sqrt(m.kn)),
+      ct_factor(2.0 * damping_ratio(m.et) * std::sqrt(m.kt)),
+      tau_factor(contact_time(m.kn, m.en, 1.0)), mus(m.mus), mur(m.mur), mut(m.mut)
+  {
+  }
+};
+
+// Which terms a kernel variant computes. A variant leaves a term out entirely (no work, no
+// branch) when no type pair of the scene needs it.
+struct SsdemTerms {
+  bool damping = false;      // en < 1 or et < 1
+  bool friction = false;     // mus > 0: tangential spring, dashpot and Coulomb limit
+  bool rolling = false;      // mur > 0
+  bool twisting = false;     // mut > 0
+  bool history() const { return friction || rolling || twisting; }
+  int index() const { return damping | friction << 1 | rolling << 2 | twisting << 3; }
+};
+
+struct SsdemSphere {
+  Vec3 x, v, omega;
+  double radius = 0.0, mass = 0.0;
+};
+
+// Per-contact memory. normal == 0 means "no contact yet": the state of a fresh slot.
+struct SsdemHistory {
+  Vec3 spring;    // tangential spring S, in the tangent plane of `normal`
+  Vec3 normal;    // unit normal at the last update
+  double age = 0.0;    // time in contact
+  static constexpr int size = 7;    // number of doubles, for packing
+
+  void pack(double *buf) const
+  {
+    spring.store(buf);
+    normal.store(buf + 3);
+    buf[6] = age;
+  }
+  static SsdemHistory unpack(const double *buf)
+  {
+    SsdemHistory h;
+    h.spring = Vec3::load(buf);
+    h.normal = Vec3::load(buf + 3);
+    h.age = buf[6];
+    return h;
+  }
+  bool in_contact() const { return !is_zero(normal); }
+};
+
+struct SsdemContact {
+  Vec3 force;              // total force on p (on n: -force)
+  Vec3 torque_p, torque_n;
+  Vec3 tangential_force;   // its tangential part, on p
+  double normal_force = 0.0;    // repulsive positive
+  double overlap = 0.0;
+  double energy = 0.0;          // elastic energy stored in the springs
+};
+
+// Evaluates the contact of p and n (the order is the caller's: p must be the same particle of
+// the pair every step, since `history` is kept in p's frame). Returns false, leaving `out`
+// untouched, when the spheres do not overlap. update_history = false evaluates without
+// advancing the spring or the age (LAMMPS's setup and single()).
+template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const SsdemSphere &n,
+                          SsdemHistory &history, double dt, bool update_history,
+                          SsdemContact &out)
+{
+  const Vec3 rho = n.x - p.x;
+  const double rsq = norm2(rho);
+  const double radsum = p.radius + n.radius;
+  if (rsq >= radsum * radsum) return false;
+
+  const double r = std::sqrt(rsq);
+  const double rinv = 1.0 / r;
+  const Vec3 nhat = rinv * rho;
+  const double overlap = radsum - r;
+
+  // lever arms to the centre of the intersection circle (S12)
+  const double lp = 0.5 * (p.radius * p.radius - n.radius * n.radius + rsq) * rinv;
+  const double ln = r - lp;
+
+  // velocity of n's surface relative to p's at the contact point
+  const Vec3 u = (n.v - p.v) + ln * cross(nhat, n.omega) + lp * cross(nhat, p.omega);
+  const double un = dot(u, nhat);
+  const Vec3 ut = u - un * nhat;
+
+  double sqrt_mu = 0.0;
+  if constexpr (Damping || Rolling || Twisting)
+    sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
+
+  double fn = c.kn * overlap;
+  if constexpr (Damping) fn -= c.cn_factor * sqrt_mu * un;
+  const double fn_abs = std::fabs(fn);
+
+  Vec3 ft;
+  double energy = 0.5 * c.kn * overlap * overlap;
+  if constexpr (Friction) {
+    Vec3 spring = history.spring;
+    if (update_history) {
+      if (!is_zero(history.normal)) {
+        // S12's two stages: turn S with the pair's mean spin about the normal, then with the
+        // normal itself from its last direction to the new one.
+        const Vec3 twist = (0.5 * dt * dot(p.omega + n.omega, history.normal)) * history.normal;
+        spring = rotate_between(rotate_by(spring, twist), history.normal, nhat);
+      }
+      spring += dt * ut;
+    }
+    ft = c.kt * spring;
+    if constexpr (Damping) ft += (c.ct_factor * sqrt_mu) * ut;
+    const double ft_max = c.mus * fn_abs;
+    const double ft_sq = norm2(ft);
+    if (ft_sq > ft_max * ft_max) {
+      // slip: the force sits on the Coulomb limit along S (along u_t for an empty spring)
+      const double s_len = norm(spring);
+      const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / norm(ut)) * ut;
+      ft = ft_max * dir;
+      if (c.kt > 0.0) spring = (ft_max / c.kt) * dir;
+    }
+    if (update_history) history.spring = spring;
+    energy += 0.5 * c.kt * norm2(spring);
+  }
+
+  Vec3 torque_p, torque_n;
+  if constexpr (Friction) {
+    const Vec3 arm = cross(nhat, ft);
+    torque_p = lp * arm;
+    torque_n = ln * arm;
+  }
+
+  if (update_history) {
+    history.normal = nhat;
+    history.age += dt;
+  }
+
+  if constexpr (Rolling || Twisting) {
+    // bouncing contacts, younger than one contact time, feel no rolling or twisting friction
+    if (history.age >= c.tau_factor * sqrt_mu) {
+      if constexpr (Rolling) {
+        const Vec3 v_rot = lp * cross(p.omega, nhat) - ln * cross(n.omega, nhat);
+        const double v_rot_len = norm(v_rot);
+        if (v_rot_len > 0.0) {
+          // one lever arm (the reduced radius) for both, so the couple conserves spin
+          const double reduced_radius = p.radius * n.radius / radsum;
+          const Vec3 m = (c.mur * fn_abs * reduced_radius / v_rot_len) * cross(v_rot, nhat);
+          torque_p += m;
+          torque_n -= m;
+        }
+      }
+      if constexpr (Twisting) {
+        const double w_rel = dot(n.omega - p.omega, nhat);
+        if (w_rel != 0.0) {
+          const double rc = std::sqrt(std::fmax(p.radius * p.radius - lp * lp, 0.0));
+          const Vec3 m = (std::copysign(c.mut * fn_abs * rc, w_rel)) * nhat;
+          torque_p += m;
+          torque_n -= m;
+        }
+      }
+    }
+  }
+
+  out.tangential_force = ft;
+  out.force = ft - fn * nhat;
+  out.torque_p = torque_p;
+  out.torque_n = torque_n;
+  out.normal_force = fn;
+  out.overlap = overlap;
+  out.energy = energy;
+  return true;
+}
+
+// The same law with the terms chosen at run time (tests, single(), rarely-called paths).
+bool ssdem_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c, const SsdemSphere &p,
+                           const SsdemSphere &n, SsdemHistory &history, double dt,
+                           bool update_history, SsdemContact &out);
+
+}    // namespace pkddem
+
+#endif

@@ -1,0 +1,146 @@
+#include "ssdem_material.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace pkddem {
+
+namespace {
+const char *const kKeywords[] = {"kn", "kt", "en", "et", "mus", "mur", "mut"};
+
+std::string format_value(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}    // namespace
+
+bool SsdemMaterialSpec::is_keyword(const std::string &key) const
+{
+  for (const char *k : kKeywords)
+    if (key == k) return true;
+  return false;
+}
+
+std::string SsdemMaterialSpec::set(const std::string &key, double value)
+{
+  if (!std::isfinite(value)) return key + " must be finite, not " + format_value(value);
+  if (key == "kn") {
+    if (value <= 0.0) return "kn must be > 0, not " + format_value(value);
+    m.kn = value;
+    has_kn = true;
+  } else if (key == "kt") {
+    if (value < 0.0) return "kt must be >= 0, not " + format_value(value);
+    m.kt = value;
+    has_kt = true;
+  } else if (key == "en" || key == "et") {
+    if (value <= 0.0 || value > 1.0)
+      return key + " must lie in (0,1], not " + format_value(value);
+    (key == "en" ? m.en : m.et) = value;
+  } else if (key == "mus" || key == "mur" || key == "mut") {
+    if (value < 0.0) return key + " must be >= 0, not " + format_value(value);
+    (key == "mus" ? m.mus : key == "mur" ? m.mur : m.mut) = value;
+  } else {
+    return "unknown keyword " + key;
+  }
+  return "";
+}
+
+std::string SsdemMaterialSpec::finish()
+{
+  if (!has_kn) return "kn is required";
+  if (!has_kt) m.kt = 2.0 / 7.0 * m.kn;
+  return "";
+}
+
+SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b)
+{
+  auto geom = [](double x, double y) { return std::sqrt(x * y); };
+  SsdemMaterial m;
+  m.kn = geom(a.kn, b.kn);
+  m.kt = geom(a.kt, b.kt);
+  m.en = geom(a.en, b.en);
+  m.et = geom(a.et, b.et);
+  m.mus = geom(a.mus, b.mus);
+  m.mur = geom(a.mur, b.mur);
+  m.mut = geom(a.mut, b.mut);
+  return m;
+}
+
+bool read_material_file(const std::string &path, SsdemMaterialFile &out, std::string &error)
+{
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot open material file " + path;
+    return false;
+  }
+  out = SsdemMaterialFile();
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); lineno++) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string s; words >> s;) w.push_back(s);
+    if (w.empty()) continue;
+
+    const std::string where = path + ":" + std::to_string(lineno) + ": ";
+    if (w[0] == "units") {
+      if (w.size() != 2 || (w[1] != "si" && w[1] != "cgs")) {
+        error = where + "expected 'units si' or 'units cgs'";
+        return false;
+      }
+      out.units = w[1];
+      continue;
+    }
+    if (w.size() % 2 == 0) {
+      error = where + "expected a name followed by keyword value pairs";
+      return false;
+    }
+    if (out.materials.count(w[0])) {
+      error = where + "material " + w[0] + " defined twice";
+      return false;
+    }
+    SsdemMaterialSpec spec;
+    for (std::size_t k = 1; k < w.size(); k += 2) {
+      if (!spec.is_keyword(w[k])) {
+        error = where + "unknown keyword " + w[k];
+        return false;
+      }
+      char *end = nullptr;
+      errno = 0;
+      const double value = std::strtod(w[k + 1].c_str(), &end);
+      if (*end != '\0' || errno != 0 || end == w[k + 1].c_str()) {
+        error = where + "value of " + w[k] + " is not a number: " + w[k + 1];
+        return false;
+      }
+      const std::string problem = spec.set(w[k], value);
+      if (!problem.empty()) {
+        error = where + problem;
+        return false;
+      }
+    }
+    out.materials[w[0]] = spec;
+  }
+  if (out.units.empty()) {
+    error = path + ": no 'units si' or 'units cgs' line";
+    return false;
+  }
+  return true;
+}
+
+double stiffness_unit_factor(const std::string &from, const std::string &to)
+{
+  if (from == to) return 1.0;
+  // 1 N/m = 1e5 dyne / 100 cm = 1e3 dyne/cm
+  if (from == "si" && to == "cgs") return 1.0e3;
+  if (from == "cgs" && to == "si") return 1.0e-3;
+  return 0.0;
+}
+
+}    // namespace pkddem

@@ -1,0 +1,42 @@
+// pkddem: building and validating SsdemMaterial from keyword/value pairs, and reading named
+// materials from a parameter file (potentials/*.ssdem). Engine-free; errors are returned as text.
+#ifndef PKDDEM_CORE_SSDEM_MATERIAL_H
+#define PKDDEM_CORE_SSDEM_MATERIAL_H
+
+#include "ssdem_contact.h"
+
+#include <map>
+#include <string>
+
+namespace pkddem {
+
+// A material under construction: remembers which values were given, for defaults and mixing.
+struct SsdemMaterialSpec {
+  SsdemMaterial m;
+  bool has_kn = false, has_kt = false;
+
+  bool is_keyword(const std::string &key) const;
+  // Sets one value after checking its range; returns "" or what is wrong.
+  std::string set(const std::string &key, double value);
+  // Applies the defaults (kt = 2/7 kn); returns "" or what is missing.
+  std::string finish();
+};
+
+// Geometric-mean mixing of two finished materials, for type pairs I != J not given.
+SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b);
+
+struct SsdemMaterialFile {
+  std::string units;                               // "si" or "cgs"
+  std::map<std::string, SsdemMaterialSpec> materials;    // unfinished: overrides may follow
+};
+
+// Reads a material file; on failure returns false with `error` naming the line.
+bool read_material_file(const std::string &path, SsdemMaterialFile &out, std::string &error);
+
+// Factor that converts a stiffness (force/distance) from one LAMMPS unit style to another;
+// 0 when no conversion is known.
+double stiffness_unit_factor(const std::string &from, const std::string &to);
+
+}    // namespace pkddem
+
+#endif

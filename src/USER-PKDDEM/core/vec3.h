@@ -1,0 +1,57 @@
+// pkddem: engine-free vector algebra for the physics kernels.
+#ifndef PKDDEM_CORE_VEC3_H
+#define PKDDEM_CORE_VEC3_H
+
+#include <cmath>
+
+namespace pkddem {
+
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+
+  constexpr Vec3() = default;
+  constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+  static Vec3 load(const double *p) { return {p[0], p[1], p[2]}; }
+  void store(double *p) const { p[0] = x; p[1] = y; p[2] = z; }
+
+  Vec3 &operator+=(const Vec3 &o) { x += o.x; y += o.y; z += o.z; return *this; }
+  Vec3 &operator-=(const Vec3 &o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+  Vec3 &operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+};
+
+inline Vec3 operator+(Vec3 a, const Vec3 &b) { return a += b; }
+inline Vec3 operator-(Vec3 a, const Vec3 &b) { return a -= b; }
+inline Vec3 operator-(const Vec3 &a) { return {-a.x, -a.y, -a.z}; }
+inline Vec3 operator*(double s, Vec3 a) { return a *= s; }
+inline Vec3 operator*(Vec3 a, double s) { return a *= s; }
+
+inline double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 cross(const Vec3 &a, const Vec3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm2(const Vec3 &a) { return dot(a, a); }
+inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+inline bool is_zero(const Vec3 &a) { return a.x == 0.0 && a.y == 0.0 && a.z == 0.0; }
+
+// The rotation that takes unit vector `from` to unit vector `to` about their common normal,
+// applied to v (Rodrigues' formula without trigonometry; undefined only for from == -to).
+inline Vec3 rotate_between(const Vec3 &v, const Vec3 &from, const Vec3 &to)
+{
+  const Vec3 axis = cross(from, to);    // |axis| = sin(angle)
+  const double c = dot(from, to);       // cos(angle)
+  return c * v + cross(axis, v) + (dot(axis, v) / (1.0 + c)) * axis;
+}
+
+// Rotation of v by the rotation vector phi (angle |phi| about phi / |phi|), in Cayley form:
+// exactly orthogonal, and within |phi|^3 / 12 of the exact angle, with no trigonometry.
+inline Vec3 rotate_by(const Vec3 &v, const Vec3 &phi)
+{
+  const Vec3 b = 0.5 * phi;
+  const Vec3 bxv = cross(b, v);
+  return v + (2.0 / (1.0 + norm2(b))) * (bxv + cross(b, bxv));
+}
+
+}    // namespace pkddem
+
+#endif

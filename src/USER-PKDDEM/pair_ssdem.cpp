@@ -1,0 +1,543 @@
+/* pkddem: pair_style ssdem. The contact law lives in core/ssdem_contact.h; this file maps
+   LAMMPS atoms, neighbor lists, commands and restart files onto it. */
+
+#include "pair_ssdem.h"
+
+#include "fix_ssdem_history.h"
+
+#include "core/ssdem_material.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using pkddem::SsdemContact;
+using pkddem::SsdemHistory;
+using pkddem::SsdemMaterial;
+using pkddem::SsdemParams;
+using pkddem::SsdemSphere;
+using pkddem::Vec3;
+
+static constexpr int NSINGLE = 12;
+
+/* ---------------------------------------------------------------------- */
+
+PairSSDEM::PairSSDEM(LAMMPS *lmp) :
+    Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_history(nullptr),
+    slots_built_at(-1), history_dirty(false), overlap_warnings(0),
+    worst_warned_overlap(0.0)
+{
+  single_enable = 1;
+  restartinfo = 1;
+  finitecutflag = 1;
+  no_virial_fdotr_compute = 1;    // forces go to owned atoms only: tally pairwise
+  single_extra = NSINGLE;
+  svector = new double[NSINGLE];
+
+  // Created now, not at init, so that its pre_exchange runs before any fix defined later
+  // (fix pour, fix evaporate) adds or removes atoms while the neighbor list is still valid.
+  fix_history = dynamic_cast<FixSsdemHistory *>(modify->get_fix_by_id(HISTORY_FIX_ID));
+  if (!fix_history)
+    fix_history = dynamic_cast<FixSsdemHistory *>(
+        modify->add_fix(std::string(HISTORY_FIX_ID) + " all " + FixSsdemHistory::STYLE));
+  fix_history->pair = this;
+}
+
+PairSSDEM::~PairSSDEM()
+{
+  delete[] svector;
+  if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::allocate()
+{
+  allocated = 1;
+  const int n = ntypes1 = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) setflag[i][j] = 0;
+  material.assign(n * n, SsdemMaterial());
+  params.assign(n * n, SsdemParams());
+  maxrad.assign(n, 0.0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::settings(int narg, char **arg)
+{
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Pair style ssdem: keyword {} needs a value", key);
+    const std::string value = arg[iarg + 1];
+    if (key == "overlap/warn" || key == "overlap/error") {
+      const double frac = utils::numeric(FLERR, value, false, lmp);
+      if (frac <= 0.0 || frac > 1.0)
+        error->all(FLERR, "Pair style ssdem: {} must lie in (0,1], not {}", key, value);
+      (key == "overlap/warn" ? overlap_warn : overlap_error) = frac;
+    } else if (key == "check") {
+      check_flag = utils::logical(FLERR, value, false, lmp);
+    } else {
+      error->all(FLERR, "Pair style ssdem: unknown keyword {} (expected overlap/warn, "
+                 "overlap/error or check)", key);
+    }
+  }
+  if (overlap_warn > overlap_error)
+    error->all(FLERR, "Pair style ssdem: overlap/warn {} exceeds overlap/error {}", overlap_warn,
+               overlap_error);
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J [material FILE NAME] [kn V] [kt V] [en V] [et V] [mus V] [mur V] [mut V]
+------------------------------------------------------------------------- */
+
+void PairSSDEM::coeff(int narg, char **arg)
+{
+  if (narg < 3) error->all(FLERR, "Pair_coeff ssdem: expected I J followed by kn VALUE ... "
+                           "or material FILE NAME");
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  pkddem::SsdemMaterialSpec spec;
+  for (int iarg = 2; iarg < narg;) {
+    const std::string key = arg[iarg];
+    if (key == "material") {
+      if (iarg + 2 >= narg)
+        error->all(FLERR, "Pair_coeff ssdem: material needs a FILE and a NAME");
+      const std::string path = utils::get_potential_file_path(arg[iarg + 1]);
+      if (path.empty())
+        error->all(FLERR, "Pair_coeff ssdem: cannot open material file {}", arg[iarg + 1]);
+      pkddem::SsdemMaterialFile file;
+      std::string problem;
+      if (!pkddem::read_material_file(path, file, problem))
+        error->all(FLERR, "Pair_coeff ssdem: {}", problem);
+      auto found = file.materials.find(arg[iarg + 2]);
+      if (found == file.materials.end())
+        error->all(FLERR, "Pair_coeff ssdem: no material {} in {}", arg[iarg + 2], path);
+      const double factor = pkddem::stiffness_unit_factor(file.units, update->unit_style);
+      if (factor == 0.0)
+        error->all(FLERR, "Pair_coeff ssdem: material file {} is in units {}, which cannot be "
+                   "converted to units {}", path, file.units, update->unit_style);
+      spec = found->second;
+      spec.m.kn *= factor;
+      spec.m.kt *= factor;
+      iarg += 3;
+    } else if (spec.is_keyword(key)) {
+      if (iarg + 1 >= narg) error->all(FLERR, "Pair_coeff ssdem: keyword {} needs a value", key);
+      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      const std::string problem = spec.set(key, value);
+      if (!problem.empty()) error->all(FLERR, "Pair_coeff ssdem: {}", problem);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Pair_coeff ssdem: unknown keyword {} (expected material, kn, kt, en, "
+                 "et, mus, mur or mut)", key);
+    }
+  }
+  const std::string problem = spec.finish();
+  if (!problem.empty()) error->all(FLERR, "Pair_coeff ssdem: {}", problem);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      material_of(i, j) = material_of(j, i) = spec.m;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Pair_coeff ssdem: types {} {} select no type pair", arg[0],
+                             arg[1]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Pair style ssdem requires atom style sphere (per-atom radius, mass, "
+               "omega and torque)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "Pair style ssdem requires ghost atoms to carry velocities: add "
+               "'comm_modify vel yes'");
+
+  // resolve every type pair: given, or mixed from I,I and J,J
+  const int ntypes = atom->ntypes;
+  terms = pkddem::SsdemTerms();
+  for (int i = 1; i <= ntypes; i++) {
+    for (int j = i; j <= ntypes; j++) {
+      if (!setflag[i][j]) {
+        if (!setflag[i][i] || !setflag[j][j])
+          error->all(FLERR, "Pair style ssdem: no pair_coeff for types {} {}, and they cannot "
+                     "be mixed without pair_coeff {} {} and {} {}", i, j, i, i, j, j);
+        material_of(i, j) = material_of(j, i) = pkddem::mix(material_of(i, i), material_of(j, j));
+      }
+      const SsdemMaterial &m = material_of(i, j);
+      params[i * ntypes1 + j] = params[j * ntypes1 + i] = SsdemParams(m);
+      terms.damping |= (m.en < 1.0 || m.et < 1.0);
+      terms.friction |= (m.mus > 0.0);
+      terms.rolling |= (m.mur > 0.0);
+      terms.twisting |= (m.mut > 0.0);
+    }
+  }
+
+  // per type: largest radius (neighbor cutoffs) and smallest mass (timestep check)
+  std::vector<double> local_rad(ntypes + 1, 0.0), local_mass(ntypes + 1, 0.0);
+  std::vector<double> min_mass(ntypes + 1, 0.0);
+  const double big = std::numeric_limits<double>::max();
+  std::fill(local_mass.begin(), local_mass.end(), big);
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int t = atom->type[i];
+    local_rad[t] = std::max(local_rad[t], atom->radius[i]);
+    local_mass[t] = std::min(local_mass[t], atom->rmass[i]);
+  }
+  MPI_Allreduce(local_rad.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(local_mass.data(), min_mass.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, world);
+  const double rad_all = *std::max_element(maxrad.begin(), maxrad.end());
+  for (int t = 1; t <= ntypes; t++)
+    if (maxrad[t] == 0.0) maxrad[t] = rad_all;    // no atoms of type t yet
+
+  if (check_flag) {
+    const double dt = update->dt;
+    for (int i = 1; i <= ntypes; i++) {
+      for (int j = i; j <= ntypes; j++) {
+        if (min_mass[i] == big || min_mass[j] == big) continue;
+        const double mu = min_mass[i] * min_mass[j] / (min_mass[i] + min_mass[j]);
+        const double tau = params_of(i, j).tau_factor * std::sqrt(mu);
+        if (dt > tau / 5.0)
+          error->all(FLERR, "Pair style ssdem: timestep {:.6g} exceeds tau/5 = {:.6g} for types "
+                     "{} {} (contact time tau = {:.6g}); use a timestep of at most tau/50 = "
+                     "{:.6g}, or 'check no' to skip this check", dt, tau / 5.0, i, j, tau,
+                     tau / 50.0);
+        if (dt > tau / 20.0 && comm->me == 0)
+          error->warning(FLERR, "Pair style ssdem: timestep {:.6g} exceeds tau/20 = {:.6g} for "
+                         "types {} {} (contact time tau = {:.6g}); tau/50 = {:.6g} is safe", dt,
+                         tau / 20.0, i, j, tau, tau / 50.0);
+      }
+    }
+  }
+
+  // Our own newton-off list: each rank computes every contact of its owned atoms, so the
+  // contact history is complete on every owner and never needs reverse communication.
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
+  slots_built_at = -1;
+  overlap_warnings = 0;
+  worst_warned_overlap = overlap_warn / 1.25;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSSDEM::init_one(int i, int j)
+{
+  return maxrad[i] + maxrad[j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+SsdemSphere PairSSDEM::sphere(int i) const
+{
+  SsdemSphere s;
+  s.x = Vec3::load(atom->x[i]);
+  s.v = Vec3::load(atom->v[i]);
+  s.omega = Vec3::load(atom->omega[i]);
+  s.radius = atom->radius[i];
+  s.mass = atom->rmass[i];
+  return s;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  switch (terms.index()) {
+#define PKDDEM_CASE(I) \
+  case I: eval<(I & 1) != 0, (I & 2) != 0, (I & 4) != 0, (I & 8) != 0>(eflag, vflag); break;
+    PKDDEM_CASE(0) PKDDEM_CASE(1) PKDDEM_CASE(2) PKDDEM_CASE(3)
+    PKDDEM_CASE(4) PKDDEM_CASE(5) PKDDEM_CASE(6) PKDDEM_CASE(7)
+    PKDDEM_CASE(8) PKDDEM_CASE(9) PKDDEM_CASE(10) PKDDEM_CASE(11)
+    PKDDEM_CASE(12) PKDDEM_CASE(13) PKDDEM_CASE(14) PKDDEM_CASE(15)
+#undef PKDDEM_CASE
+  }
+}
+
+template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
+{
+  constexpr bool kHistory = Friction || Rolling || Twisting;
+  if (kHistory && slots_built_at != neighbor->ncalls) load_history(fix_history->store);
+
+  double **x = atom->x;
+  double **f = atom->f;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    SsdemHistory *islots = kHistory ? &slots[first_slot[ii]] : nullptr;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = radius[i] + radius[j];
+      if (rsq >= radsum * radsum) {
+        if (kHistory && islots[jj].in_contact()) islots[jj] = SsdemHistory();
+        continue;
+      }
+
+      // the lower ID is "p": the same arithmetic on every rank that holds the pair
+      const bool i_is_p = tag[i] < tag[j];
+      const int p = i_is_p ? i : j;
+      const int n = i_is_p ? j : i;
+      SsdemHistory scratch;
+      SsdemHistory &history = kHistory ? islots[jj] : scratch;
+      SsdemContact c;
+      pkddem::ssdem_contact<Damping, Friction, Rolling, Twisting>(
+          params_of(type[i], type[j]), sphere(p), sphere(n), history, dt, advance, c);
+
+      const double rmin = std::min(radius[i], radius[j]);
+      if (c.overlap > overlap_warn * rmin) overlap_alarm(i, j, c.overlap, rmin);
+
+      const Vec3 fi = i_is_p ? c.force : -c.force;
+      const Vec3 &ti = i_is_p ? c.torque_p : c.torque_n;
+      const Vec3 &tj = i_is_p ? c.torque_n : c.torque_p;
+      f[i][0] += fi.x;
+      f[i][1] += fi.y;
+      f[i][2] += fi.z;
+      torque[i][0] += ti.x;
+      torque[i][1] += ti.y;
+      torque[i][2] += ti.z;
+      if (j < nlocal) {
+        f[j][0] -= fi.x;
+        f[j][1] -= fi.y;
+        f[j][2] -= fi.z;
+        torque[j][0] += tj.x;
+        torque[j][1] += tj.y;
+        torque[j][2] += tj.z;
+      }
+      if (evflag) ev_tally_xyz(i, j, nlocal, 0, c.energy, 0.0, fi.x, fi.y, fi.z, delx, dely, delz);
+    }
+  }
+  if (kHistory && advance) history_dirty = true;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::overlap_alarm(int i, int j, double overlap, double radius) const
+{
+  const double frac = overlap / radius;
+  // kinetic overlaps scale as kn^-1/2: this kn would bring this one down to overlap/warn
+  const double ratio = frac / overlap_warn;
+  const double kn_safe = params_of(atom->type[i], atom->type[j]).kn * ratio * ratio;
+  if (frac > overlap_error)
+    error->one(FLERR, "Pair style ssdem: atoms {} and {} overlap by {:.3g} of the smaller radius,"
+               " beyond overlap/error {}; reduce the timestep or raise kn to about {:.3g}",
+               atom->tag[i], atom->tag[j], frac, overlap_error, kn_safe);
+  // warn on each new worst overlap (25% steps), a handful of times per run and rank
+  if (frac > 1.25 * worst_warned_overlap && overlap_warnings < 10) {
+    worst_warned_overlap = frac;
+    overlap_warnings++;
+    error->warning(FLERR, "Pair style ssdem: atoms {} and {} overlap by {:.3g} of the smaller "
+                   "radius, beyond overlap/warn {}; kn of about {:.3g} would keep it below{}",
+                   atom->tag[i], atom->tag[j], frac, overlap_warn, kn_safe,
+                   overlap_warnings == 10 ? " (further overlap warnings on this rank suppressed)"
+                                          : "");
+  }
+}
+
+/* ----------------------------------------------------------------------
+   history: neighbor-list slots <-> per-atom store (canonical order: lower ID is p,
+   so both atoms of a pair keep identical values)
+------------------------------------------------------------------------- */
+
+void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
+{
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const tagint *tag = atom->tag;
+  first_slot.resize(inum + 1);
+  slot_of_atom.assign(atom->nlocal, -1);
+  first_slot[0] = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    first_slot[ii + 1] = first_slot[ii] + list->numneigh[ilist[ii]];
+    slot_of_atom[ilist[ii]] = ii;
+  }
+  slots.assign(first_slot[inum], SsdemHistory());
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double *values = store.find(i, tag[j]);
+      if (values) slots[first_slot[ii] + jj] = SsdemHistory::unpack(values);
+    }
+  }
+  slots_built_at = neighbor->ncalls;
+}
+
+void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
+{
+  // slots of an older list than the current one: the store is already the only record
+  if (slots_built_at != neighbor->ncalls) return;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) store.clear(i);
+  history_dirty = false;
+
+  const tagint *tag = atom->tag;
+  double values[SsdemHistory::size];
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const SsdemHistory &h = slots[first_slot[ii] + jj];
+      if (!h.in_contact()) continue;
+      const int j = jlist[jj] & NEIGHMASK;
+      h.pack(values);
+      store.add(i, tag[j], values);
+      if (j < nlocal) store.add(j, tag[i], values);
+    }
+  }
+}
+
+const SsdemHistory *PairSSDEM::history_of(int i, int j) const
+{
+  if (slots_built_at != neighbor->ncalls) return nullptr;
+  for (int pass = 0; pass < 2; pass++, std::swap(i, j)) {
+    if (i >= static_cast<int>(slot_of_atom.size()) || slot_of_atom[i] < 0) continue;
+    const int ii = slot_of_atom[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++)
+      if ((jlist[jj] & NEIGHMASK) == j) return &slots[first_slot[ii] + jj];
+  }
+  return nullptr;
+}
+
+/* ----------------------------------------------------------------------
+   one contact, for compute pair/local: fforce = normal force / r, and
+   svector = fn, |ft|, ft(3), torque on i (3), torque on j (3), overlap
+------------------------------------------------------------------------- */
+
+double PairSSDEM::single(int i, int j, int itype, int jtype, double rsq, double, double,
+                         double &fforce)
+{
+  std::fill(svector, svector + NSINGLE, 0.0);
+  fforce = 0.0;
+  const double radsum = atom->radius[i] + atom->radius[j];
+  if (rsq >= radsum * radsum) return 0.0;
+
+  const SsdemHistory *stored = terms.history() ? history_of(i, j) : nullptr;
+  SsdemHistory history = stored ? *stored : SsdemHistory();
+  const bool i_is_p = atom->tag[i] < atom->tag[j];
+  SsdemContact c;
+  if (!pkddem::ssdem_contact_dynamic(terms, params_of(itype, jtype), sphere(i_is_p ? i : j),
+                                     sphere(i_is_p ? j : i), history, update->dt, false, c))
+    return 0.0;
+
+  const double sign = i_is_p ? 1.0 : -1.0;
+  const Vec3 ft = sign * c.tangential_force;
+  const Vec3 &ti = i_is_p ? c.torque_p : c.torque_n;
+  const Vec3 &tj = i_is_p ? c.torque_n : c.torque_p;
+  fforce = c.normal_force / std::sqrt(rsq);
+  svector[0] = c.normal_force;
+  svector[1] = norm(ft);
+  ft.store(svector + 2);
+  ti.store(svector + 5);
+  tj.store(svector + 8);
+  svector[11] = c.overlap;
+  return c.energy;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSSDEM::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) fwrite(&material_of(i, j), sizeof(SsdemMaterial), 1, fp);
+    }
+  }
+}
+
+void PairSSDEM::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        SsdemMaterial &m = material_of(i, j);
+        if (me == 0) utils::sfread(FLERR, &m, sizeof(SsdemMaterial), 1, fp, nullptr, error);
+        MPI_Bcast(&m, sizeof(SsdemMaterial), MPI_BYTE, 0, world);
+        material_of(j, i) = m;
+      }
+    }
+  }
+}
+
+void PairSSDEM::write_restart_settings(FILE *fp)
+{
+  fwrite(&overlap_warn, sizeof(double), 1, fp);
+  fwrite(&overlap_error, sizeof(double), 1, fp);
+  fwrite(&check_flag, sizeof(int), 1, fp);
+}
+
+void PairSSDEM::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &overlap_warn, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &overlap_error, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &check_flag, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&overlap_warn, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&overlap_error, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&check_flag, 1, MPI_INT, 0, world);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSSDEM::memory_usage()
+{
+  return Pair::memory_usage() + slots.capacity() * sizeof(SsdemHistory) +
+      (first_slot.capacity() + slot_of_atom.capacity()) * sizeof(int);
+}

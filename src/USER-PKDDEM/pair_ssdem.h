@@ -1,0 +1,77 @@
+/* pkddem: pair_style ssdem, the LAMMPS adapter around core/ssdem_contact.h. */
+#ifndef LMP_PAIR_SSDEM_H
+#define LMP_PAIR_SSDEM_H
+
+#include "pair.h"
+
+#include "core/contact_history_store.h"
+#include "core/ssdem_contact.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixSsdemHistory;
+
+class PairSSDEM : public Pair {
+ public:
+  PairSSDEM(class LAMMPS *);
+  ~PairSSDEM() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double memory_usage() override;
+
+  // Contact history between the neighbor list's per-pair slots and the per-atom store
+  // (called by FixSsdemHistory around neighbor builds, atom migration and restarts).
+  void load_history(pkddem::ContactHistoryStore &);
+  void save_history(pkddem::ContactHistoryStore &);
+  bool history_is_newer() const { return history_dirty; }
+  bool terms_need_history() const { return terms.history(); }
+
+  static constexpr const char *HISTORY_FIX_ID = "PKDDEM_SSDEM_HISTORY";
+
+ protected:
+  template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);
+  void allocate();
+  void check_timestep();
+  void overlap_alarm(int i, int j, double overlap, double radius) const;
+  pkddem::SsdemSphere sphere(int i) const;
+  const pkddem::SsdemHistory *history_of(int i, int j) const;
+
+  // settings
+  double overlap_warn, overlap_error;
+  int check_flag;
+
+  // coefficients: given per type pair (setflag), finished or mixed in init_one
+  std::vector<pkddem::SsdemMaterial> material;    // (ntypes+1)^2, row-major
+  std::vector<pkddem::SsdemParams> params;
+  pkddem::SsdemTerms terms;
+  int ntypes1 = 0;    // ntypes + 1, the row length of the tables above
+  pkddem::SsdemMaterial &material_of(int i, int j) { return material[i * ntypes1 + j]; }
+  const pkddem::SsdemParams &params_of(int i, int j) const { return params[i * ntypes1 + j]; }
+  std::vector<double> maxrad;    // per type, for neighbor cutoffs
+
+  // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
+  FixSsdemHistory *fix_history;
+  std::vector<pkddem::SsdemHistory> slots;
+  std::vector<int> first_slot;       // per ilist position, size inum + 1
+  std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1
+  bigint slots_built_at;    // neighbor->ncalls when the slots were filled
+  bool history_dirty;
+  mutable int overlap_warnings;
+  mutable double worst_warned_overlap;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

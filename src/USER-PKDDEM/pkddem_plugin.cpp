@@ -1,0 +1,62 @@
+/* pkddem: registers the USER-PKDDEM styles with a running LAMMPS (plugin load, or
+   LAMMPS_PLUGIN_PATH). The wheel does not ship lammpsplugin.h, so its C interface is
+   declared here from the LAMMPS documentation of the plugin command. */
+
+#include "fix_ssdem_history.h"
+#include "pair_ssdem.h"
+
+#include "lammps.h"
+#include "version_pkddem.h"
+
+namespace {
+
+using PairCreator = void *(*) (void *);
+using FixCreator = void *(*) (void *, int, char **);
+
+struct PluginInfo {
+  const char *version;    // LAMMPS version the plugin was built against
+  const char *style;      // "pair", "fix", ...
+  const char *name;
+  const char *info;
+  const char *author;
+  union {
+    PairCreator pair;
+    FixCreator fix;
+  } creator;
+  void *handle;
+};
+
+using RegisterFunction = void (*)(PluginInfo *, void *);
+
+void *create_pair_ssdem(void *lmp)
+{
+  return new LAMMPS_NS::PairSSDEM(static_cast<LAMMPS_NS::LAMMPS *>(lmp));
+}
+
+void *create_fix_ssdem_history(void *lmp, int narg, char **arg)
+{
+  return new LAMMPS_NS::FixSsdemHistory(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+}
+
+}    // namespace
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  auto register_style = reinterpret_cast<RegisterFunction>(regfunc);
+  PluginInfo plugin{};
+  plugin.version = PKDDEM_LAMMPS_VERSION;
+  plugin.author = "pkddem developers";
+  plugin.handle = handle;
+
+  plugin.style = "pair";
+  plugin.name = "ssdem";
+  plugin.info = "pkddem " PKDDEM_VERSION ": Schwartz et al. (2012) soft-sphere DEM";
+  plugin.creator.pair = &create_pair_ssdem;
+  register_style(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = LAMMPS_NS::FixSsdemHistory::STYLE;
+  plugin.info = "pkddem " PKDDEM_VERSION ": contact history of pair_style ssdem (internal)";
+  plugin.creator.fix = &create_fix_ssdem_history;
+  register_style(&plugin, lmp);
+}

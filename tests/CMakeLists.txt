@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+
+# Unit tests of the engine-free kernels.
+add_executable(pkddem_unit_tests
+  unit/test_vec3.cpp
+  unit/test_ssdem_contact.cpp
+  unit/test_ssdem_material.cpp
+  unit/test_contact_history_store.cpp)
+target_link_libraries(pkddem_unit_tests PRIVATE pkddem_core GTest::gtest_main)
+target_compile_definitions(pkddem_unit_tests PRIVATE
+  PKDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+include(GoogleTest)
+gtest_discover_tests(pkddem_unit_tests)
+
+# Integration tests: real LAMMPS decks through bin/lmp, checked in Python.
+set(PKDDEM_PY "${PKDDEM_VENV}/bin/python")
+file(GLOB PKDDEM_INTEGRATION_TESTS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/integration"
+     "${CMAKE_CURRENT_SOURCE_DIR}/integration/test_*.py")
+foreach(script ${PKDDEM_INTEGRATION_TESTS})
+  get_filename_component(name "${script}" NAME_WE)
+  add_test(NAME integration.${name}
+           COMMAND "${PKDDEM_PY}" "${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}")
+  set_tests_properties(integration.${name} PROPERTIES
+    ENVIRONMENT "PKDDEM_ROOT=${CMAKE_SOURCE_DIR};PKDDEM_BUILD=${CMAKE_BINARY_DIR}"
+    TIMEOUT 900)
+endforeach()

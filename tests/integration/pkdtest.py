@@ -1,0 +1,91 @@
+"""Shared helpers of the integration tests: run LAMMPS decks with the pkddem plugin and check
+numbers they print. A deck reports results with  print "PKD name value"  lines; run() returns
+them as a dict of floats. Each test file is a ctest test that runs its cases and exits non-zero
+if any fails."""
+
+import os
+import re
+import subprocess
+import sys
+import traceback
+from pathlib import Path
+
+ROOT = Path(os.environ.get("PKDDEM_ROOT", Path(__file__).resolve().parents[2]))
+BUILD = Path(os.environ.get("PKDDEM_BUILD", ROOT / "build"))
+LMP = ROOT / "bin" / "lmp"
+MPIRUN = ROOT / ".venv" / "bin" / "mpirun"
+PLUGIN = BUILD / "pkddemplugin.so"
+WORK = ROOT / "tests" / "integration" / "work"
+
+_RESULT = re.compile(r"^PKD\s+(\S+)\s+(\S+)\s*$", re.M)
+
+
+class Run:
+    def __init__(self, proc, workdir):
+        self.returncode = proc.returncode
+        self.output = proc.stdout + proc.stderr
+        self.workdir = workdir
+        self.values = {k: float(v) for k, v in _RESULT.findall(proc.stdout)}
+
+    def __getitem__(self, key):
+        if key not in self.values:
+            raise KeyError(f"deck printed no 'PKD {key}' line; output tail:\n{self.output[-3000:]}")
+        return self.values[key]
+
+    def error_message(self):
+        """The first LAMMPS ERROR line, or None."""
+        for line in self.output.splitlines():
+            if "ERROR" in line:
+                return line.strip()
+        return None
+
+
+def env():
+    e = dict(os.environ)
+    e["LAMMPS_PLUGIN_PATH"] = str(BUILD)
+    e["LAMMPS_POTENTIALS"] = str(ROOT / "potentials")
+    e["OMP_NUM_THREADS"] = "1"
+    return e
+
+
+def run(deck, name, nprocs=1, timeout=600, files=None, check=True):
+    """Runs deck (text) in WORK/name with nprocs MPI ranks. files: {filename: text} written
+    beside it. check=True raises if LAMMPS fails."""
+    workdir = WORK / name
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.deck").write_text(deck)
+    for fname, text in (files or {}).items():
+        (workdir / fname).write_text(text)
+    cmd = [str(LMP), "-in", "in.deck", "-log", "log.lammps", "-nocite"]
+    if nprocs > 1:
+        cmd = [str(MPIRUN), "-np", str(nprocs)] + cmd
+    proc = subprocess.run(cmd, cwd=workdir, env=env(), capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL)
+    result = Run(proc, workdir)
+    if check and result.returncode != 0:
+        raise AssertionError(f"LAMMPS failed ({result.returncode}) in {workdir}:\n"
+                             f"{result.output[-3000:]}")
+    return result
+
+
+def assert_close(actual, expected, rel, what):
+    err = abs(actual - expected) / max(abs(expected), 1e-300)
+    if not err <= rel:
+        raise AssertionError(f"{what}: {actual!r} vs expected {expected!r}: relative error "
+                             f"{err:.3g} > {rel:g}")
+    return err
+
+
+def main(cases):
+    """Runs each case (a function); prints one line per case and 'N passed, M failed'."""
+    passed = failed = 0
+    for case in cases:
+        try:
+            note = case()
+            passed += 1
+            print(f"PASS {case.__name__}" + (f": {note}" if note else ""), flush=True)
+        except Exception:  # noqa: BLE001 - report every failure, keep going
+            failed += 1
+            print(f"FAIL {case.__name__}\n{traceback.format_exc()}", flush=True)
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
