@@ -3,7 +3,7 @@
 
 #include "pair_ssdem.h"
 
-#include "fix_ssdem_history.h"
+#include "fix_ssdem_state.h"
 
 #include "core/ssdem_material.h"
 
@@ -36,7 +36,7 @@ static constexpr int NSINGLE = 12;
 /* ---------------------------------------------------------------------- */
 
 PairSSDEM::PairSSDEM(LAMMPS *lmp) :
-    Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_history(nullptr),
+    Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_state(nullptr),
     slots_built_at(-1), history_dirty(false), overlap_warnings(0),
     worst_warned_overlap(0.0)
 {
@@ -49,17 +49,17 @@ PairSSDEM::PairSSDEM(LAMMPS *lmp) :
 
   // Created now, not at init, so that its pre_exchange runs before any fix defined later
   // (fix pour, fix evaporate) adds or removes atoms while the neighbor list is still valid.
-  fix_history = dynamic_cast<FixSsdemHistory *>(modify->get_fix_by_id(HISTORY_FIX_ID));
-  if (!fix_history)
-    fix_history = dynamic_cast<FixSsdemHistory *>(
-        modify->add_fix(std::string(HISTORY_FIX_ID) + " all " + FixSsdemHistory::STYLE));
-  fix_history->pair = this;
+  fix_state = dynamic_cast<FixSsdemState *>(modify->get_fix_by_id(STATE_FIX_ID));
+  if (!fix_state)
+    fix_state = dynamic_cast<FixSsdemState *>(
+        modify->add_fix(std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
+  fix_state->pair = this;
 }
 
 PairSSDEM::~PairSSDEM()
 {
   delete[] svector;
-  if (modify->get_fix_by_id(HISTORY_FIX_ID)) modify->delete_fix(HISTORY_FIX_ID);
+  if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -261,6 +261,13 @@ SsdemSphere PairSSDEM::sphere(int i) const
   s.x = Vec3::load(atom->x[i]);
   s.v = Vec3::load(atom->v[i]);
   s.omega = Vec3::load(atom->omega[i]);
+  if (terms_need_prediction()) {
+    s.v_pred = Vec3::load(fix_state->rate_velocity[i]);
+    s.omega_pred = Vec3::load(fix_state->rate_velocity[i] + 3);
+  } else {
+    s.v_pred = s.v;
+    s.omega_pred = s.omega;
+  }
   s.radius = atom->radius[i];
   s.mass = atom->rmass[i];
   return s;
@@ -286,7 +293,7 @@ template <bool Damping, bool Friction, bool Rolling, bool Twisting>
 void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
 {
   constexpr bool kHistory = Friction || Rolling || Twisting;
-  if (kHistory && slots_built_at != neighbor->ncalls) load_history(fix_history->store);
+  if (kHistory && slots_built_at != neighbor->ncalls) load_history(fix_state->store);
 
   double **x = atom->x;
   double **f = atom->f;

@@ -12,7 +12,7 @@
 
 namespace LAMMPS_NS {
 
-class FixSsdemHistory;
+class FixSsdemState;
 
 class PairSSDEM : public Pair {
  public:
@@ -32,13 +32,14 @@ class PairSSDEM : public Pair {
   double memory_usage() override;
 
   // Contact history between the neighbor list's per-pair slots and the per-atom store
-  // (called by FixSsdemHistory around neighbor builds, atom migration and restarts).
+  // (called by FixSsdemState around neighbor builds, atom migration and restarts).
   void load_history(pkddem::ContactHistoryStore &);
   void save_history(pkddem::ContactHistoryStore &);
   bool history_is_newer() const { return history_dirty; }
   bool terms_need_history() const { return terms.history(); }
+  bool terms_need_prediction() const { return terms.damping || terms.rolling || terms.twisting; }
 
-  static constexpr const char *HISTORY_FIX_ID = "PKDDEM_SSDEM_HISTORY";
+  static constexpr const char *STATE_FIX_ID = "PKDDEM_SSDEM_STATE";
 
  protected:
   template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);
@@ -62,7 +63,7 @@ class PairSSDEM : public Pair {
   std::vector<double> maxrad;    // per type, for neighbor cutoffs
 
   // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
-  FixSsdemHistory *fix_history;
+  FixSsdemState *fix_state;
   std::vector<pkddem::SsdemHistory> slots;
   std::vector<int> first_slot;       // per ilist position, size inum + 1
   std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1

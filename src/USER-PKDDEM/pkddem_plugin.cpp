@@ -2,7 +2,7 @@
    LAMMPS_PLUGIN_PATH). The wheel does not ship lammpsplugin.h, so its C interface is
    declared here from the LAMMPS documentation of the plugin command. */
 
-#include "fix_ssdem_history.h"
+#include "fix_ssdem_state.h"
 #include "pair_ssdem.h"
 
 #include "lammps.h"
@@ -33,9 +33,9 @@ void *create_pair_ssdem(void *lmp)
   return new LAMMPS_NS::PairSSDEM(static_cast<LAMMPS_NS::LAMMPS *>(lmp));
 }
 
-void *create_fix_ssdem_history(void *lmp, int narg, char **arg)
+void *create_fix_ssdem_state(void *lmp, int narg, char **arg)
 {
-  return new LAMMPS_NS::FixSsdemHistory(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+  return new LAMMPS_NS::FixSsdemState(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
 }
 
 }    // namespace
@@ -55,8 +55,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   register_style(&plugin, lmp);
 
   plugin.style = "fix";
-  plugin.name = LAMMPS_NS::FixSsdemHistory::STYLE;
-  plugin.info = "pkddem " PKDDEM_VERSION ": contact history of pair_style ssdem (internal)";
-  plugin.creator.fix = &create_fix_ssdem_history;
+  plugin.name = LAMMPS_NS::FixSsdemState::STYLE;
+  plugin.info = "pkddem " PKDDEM_VERSION ": per-atom state of pair_style ssdem (internal)";
+  plugin.creator.fix = &create_fix_ssdem_state;
   register_style(&plugin, lmp);
 }

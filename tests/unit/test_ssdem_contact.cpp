@@ -1,1 +1,274 @@
+#include "core/ssdem_contact.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace pkddem;
+
+namespace {
+
+constexpr double kRoundoff = 1e-12;    // relative, for O(1)-conditioned expressions
+
+SsdemSphere sphere(Vec3 x, double radius, double mass, Vec3 v = {}, Vec3 omega = {})
+{
+  SsdemSphere s;
+  s.x = x;
+  s.v = v;
+  s.omega = omega;
+  s.v_pred = v;    // no prediction: the velocities are taken as those at the force's time
+  s.omega_pred = omega;
+  s.radius = radius;
+  s.mass = mass;
+  return s;
+}
+
+SsdemParams params(double kn, double en = 1.0, double et = 1.0, double mus = 0.0,
+                   double mur = 0.0, double mut = 0.0, double kt = -1.0)
+{
+  SsdemMaterial m;
+  m.kn = kn;
+  m.kt = kt < 0 ? 2.0 / 7.0 * kn : kt;
+  m.en = en;
+  m.et = et;
+  m.mus = mus;
+  m.mur = mur;
+  m.mut = mut;
+  return SsdemParams(m);
+}
+
+SsdemTerms all_terms()
+{
+  SsdemTerms t;
+  t.damping = t.friction = t.rolling = t.twisting = true;
+  return t;
+}
+
+}    // namespace
+
+TEST(SsdemContact, ApartMeansNoContact)
+{
+  SsdemHistory h;
+  SsdemContact c;
+  const auto p = sphere({0, 0, 0}, 1.0, 1.0), n = sphere({2.0, 0, 0}, 1.0, 1.0);
+  EXPECT_FALSE(ssdem_contact_dynamic(all_terms(), params(100), p, n, h, 1e-3, true, c));
+  EXPECT_FALSE(h.in_contact());
+}
+
+TEST(SsdemContact, NormalSpringAndDashpot)
+{
+  // n approaches p at 0.5 along +x... i.e. u.n = -0.5
+  const double kn = 1000, en = 0.7, mp = 2.0, mn = 3.0;
+  const auto p = sphere({0, 0, 0}, 1.0, mp), n = sphere({1.9, 0, 0}, 1.0, mn, {-0.5, 0, 0});
+  SsdemHistory h;
+  SsdemContact c;
+  SsdemTerms t;
+  t.damping = true;
+  ASSERT_TRUE(ssdem_contact_dynamic(t, params(kn, en), p, n, h, 1e-3, true, c));
+  const double mu = mp * mn / (mp + mn);
+  const double ln_e = std::log(en);
+  const double cn = -2.0 * ln_e * std::sqrt(kn * mu) / std::sqrt(M_PI * M_PI + ln_e * ln_e);
+  const double expected = kn * 0.1 + cn * 0.5;    // S12 eq. 15, repulsive
+  EXPECT_NEAR(c.overlap, 0.1, 1e-15);
+  EXPECT_NEAR(c.normal_force, expected, kRoundoff * expected);
+  EXPECT_NEAR(c.force.x, -expected, kRoundoff * expected);    // pushes p away from n
+  EXPECT_EQ(c.force.y, 0.0);
+  EXPECT_NEAR(c.energy, 0.5 * kn * 0.01, kRoundoff);
+}
+
+TEST(SsdemContact, LeverArmsMeetAtTheIntersectionCircle)
+{
+  // unequal radii: both lever arms end at the same point, so torques conserve spin exactly
+  const double sp = 1.0, sn = 0.5, r = 1.3;
+  const double lp = (sp * sp - sn * sn + r * r) / (2 * r);
+  const auto p = sphere({0, 0, 0}, sp, 1.0, {}, {0, 0, 3.0});
+  const auto n = sphere({r, 0, 0}, sn, 0.2, {0, 0.4, 0});
+  SsdemHistory h;
+  SsdemContact c;
+  SsdemTerms t;
+  t.friction = true;
+  ASSERT_TRUE(ssdem_contact_dynamic(t, params(1e4, 1, 1, 0.5), p, n, h, 1e-3, true, c));
+  // spring after one step along u_t: (v_n - v_p) + l_n (n x w_n) + l_p (n x w_p)
+  const double ut_y = 0.4 + lp * 3.0;    // n x w_p = x x (3 z) = -3 y ... with sign below
+  EXPECT_NEAR(std::fabs(h.spring.y), std::fabs(0.4 - lp * 3.0) * 1e-3, 1e-15) << ut_y;
+  // torque on p = l_p n x F_t; on n = l_n n x F_t
+  EXPECT_NEAR(c.torque_p.z, lp * c.tangential_force.y, 1e-13);
+  EXPECT_NEAR(c.torque_n.z, (r - lp) * c.tangential_force.y, 1e-13);
+  // total angular momentum change about the origin: r_p x F + r_n x (-F) + torques = 0
+  const Vec3 total = cross(p.x, c.force) + cross(n.x, -c.force) + c.torque_p + c.torque_n;
+  EXPECT_NEAR(norm(total), 0.0, 1e-13);
+}
+
+TEST(SsdemContact, SticksBelowAndSlidesAtTheCoulombLimit)
+{
+  const double kn = 1e4, mus = 0.3;
+  const auto p = sphere({0, 0, 0}, 1.0, 1.0);
+  SsdemTerms t;
+  t.friction = true;
+  const auto prm = params(kn, 1, 1, mus);
+  SsdemHistory h;
+  SsdemContact c;
+  // n slides slowly along +y: the spring grows linearly while k_t S < mu_s F_n ...
+  const auto n = sphere({1.99, 0, 0}, 1.0, 1.0, {0, 1.0, 0});
+  const double dt = 1e-4, fn = kn * 0.01, ft_max = mus * fn;
+  int steps_stuck = 0;
+  for (int step = 1; step <= 200; step++) {
+    ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c));
+    const double ft = norm(c.tangential_force);
+    EXPECT_LE(ft, ft_max * (1 + 1e-14));
+    if (prm.kt * step * dt < ft_max) {
+      EXPECT_NEAR(ft, prm.kt * step * dt, 1e-12 * ft_max);
+      steps_stuck++;
+    } else {
+      // ... then it sits on the limit, the spring reset onto it, the force along +y on p
+      EXPECT_NEAR(ft, ft_max, 1e-12 * ft_max);
+      EXPECT_NEAR(norm(h.spring), ft_max / prm.kt, 1e-12 * ft_max / prm.kt);
+      EXPECT_GT(c.tangential_force.y, 0.0);
+    }
+  }
+  EXPECT_GT(steps_stuck, 10);
+  EXPECT_LT(steps_stuck, 200);
+}
+
+TEST(SsdemContact, SpringTurnsRigidlyWithThePair)
+{
+  // A stuck pair turning rigidly about z: S keeps its length and stays in the tangent plane
+  // (a projection would lose |S| (1 - cos dtheta) each step).
+  SsdemTerms t;
+  t.friction = true;
+  const auto prm = params(1e4, 1, 1, 10.0);
+  SsdemHistory h;
+  SsdemContact c;
+  const double r = 1.98, dt = 1e-3, w = 2.0;
+  auto pair_at = [&](double theta, SsdemSphere &p, SsdemSphere &n) {
+    const Vec3 e{std::cos(theta), std::sin(theta), 0};
+    p = sphere(-0.5 * r * e, 1.0, 1.0, -0.5 * r * w * Vec3{-e.y, e.x, 0}, {0, 0, w});
+    n = sphere(0.5 * r * e, 1.0, 1.0, 0.5 * r * w * Vec3{-e.y, e.x, 0}, {0, 0, w});
+  };
+  SsdemSphere p, n;
+  pair_at(0.0, p, n);
+  h.spring = {0, 1e-3, 2e-3};    // a loaded spring in the tangent plane of x
+  h.normal = {1, 0, 0};
+  for (int step = 1; step <= 500; step++) {
+    pair_at(w * dt * step, p, n);
+    ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c));
+  }
+  // rigid rotation: relative surface velocity is zero, so only the rotation acts on S
+  EXPECT_NEAR(norm(h.spring), std::sqrt(5e-6), 1e-12);
+  EXPECT_NEAR(dot(h.spring, h.normal), 0.0, 1e-15);
+  const double theta = w * dt * 500;
+  EXPECT_NEAR(h.spring.x, -1e-3 * std::sin(theta), 1e-12);
+  EXPECT_NEAR(h.spring.y, 1e-3 * std::cos(theta), 1e-12);
+  EXPECT_NEAR(h.spring.z, 2e-3, 1e-12);
+}
+
+TEST(SsdemContact, RollingAndTwistingOpposeRelativeSpinAfterOneContactTime)
+{
+  const double kn = 1e4, mur = 0.1, mut = 0.2;
+  const auto prm = params(kn, 1, 1, 0, mur, mut);
+  SsdemTerms t;
+  t.rolling = t.twisting = true;
+  const auto p = sphere({0, 0, 0}, 1.0, 1.0, {}, {0.0, 2.0, 1.0});    // roll about y, twist x?
+  const auto n = sphere({1.99, 0, 0}, 1.0, 1.0);
+  SsdemHistory h;
+  SsdemContact c;
+  ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, 1e-3, true, c));
+  EXPECT_EQ(norm(c.torque_p), 0.0);    // younger than tau: a bounce feels none
+  h.age = 1.0;                          // >> tau = pi sqrt(0.5 / 1e4)
+  const auto spin = sphere({0, 0, 0}, 1.0, 1.0, {}, {3.0, 2.0, 0.0});
+  ASSERT_TRUE(ssdem_contact_dynamic(t, prm, spin, n, h, 1e-3, true, c));
+  const double fn = kn * 0.01;
+  const double lp = 0.5 * 1.99, rc = std::sqrt(1.0 - lp * lp);
+  // twisting about the normal x: -mut fn rc sign(w_p.x); rolling about y: -mur fn R* y
+  EXPECT_NEAR(c.torque_p.x, -mut * fn * rc, 1e-12);
+  EXPECT_NEAR(c.torque_p.y, -mur * fn * 0.5, 1e-12);
+  EXPECT_NEAR(c.torque_p.z, 0.0, 1e-15);
+  EXPECT_NEAR(norm(c.torque_p + c.torque_n), 0.0, 1e-15);    // a pure couple
+}
+
+TEST(SsdemContact, VariantsWithoutATermEqualTheTermAtZero)
+{
+  // Leaving a term out must change nothing when its coefficient is zero: the compile-time
+  // variants are an optimisation, not a different model.
+  const auto p = sphere({0.1, -0.2, 0}, 1.0, 1.3, {0.2, 0.1, -0.3}, {1, -2, 0.5});
+  const auto n = sphere({1.2, 0.9, 0.5}, 0.8, 0.7, {-0.1, 0.4, 0.2}, {-0.3, 0.7, 2});
+  for (int mask = 0; mask < 16; mask++) {
+    SsdemTerms t;
+    t.damping = mask & 1;
+    t.friction = mask & 2;
+    t.rolling = mask & 4;
+    t.twisting = mask & 8;
+    const auto prm = params(5e3, t.damping ? 0.6 : 1.0, t.damping ? 0.4 : 1.0,
+                            t.friction ? 0.5 : 0.0, t.rolling ? 0.1 : 0.0, t.twisting ? 0.1 : 0.0);
+    SsdemHistory h1, h2;
+    h1.age = h2.age = 10.0;
+    SsdemContact c1, c2;
+    ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h1, 1e-3, true, c1));
+    ASSERT_TRUE(ssdem_contact_dynamic(all_terms(), prm, p, n, h2, 1e-3, true, c2));
+    EXPECT_NEAR(norm(c1.force - c2.force), 0.0, 1e-12 * norm(c2.force)) << mask;
+    EXPECT_NEAR(norm(c1.torque_p - c2.torque_p), 0.0, 1e-12) << mask;
+    EXPECT_NEAR(norm(c1.torque_n - c2.torque_n), 0.0, 1e-12) << mask;
+  }
+}
+
+// Integrates a head-on collision with the kernel and velocity Verlet (LAMMPS's scheme, with
+// the dashpot fed predicted velocities as pair_style ssdem does): returns the restitution and
+// the contact duration in units of the analytic tau.
+static void collide(double en, double steps_per_tau, double &restitution, double &duration)
+{
+  const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5;
+  const double mu = 0.5 * m;
+  const double tau = contact_time(kn, en, mu);
+  const double dt = tau / steps_per_tau;
+  const auto prm = params(kn, en);
+  SsdemTerms t;
+  t.damping = true;
+  double x1 = -r - 1e-5, x2 = r + 1e-5, v1 = v0, v2 = -v0, f1 = 0;
+  SsdemHistory h;
+  auto force = [&]() {
+    // S12's prediction of the velocities at the force's time: v(t+h) ~ v(t+h/2) + h/2 a(t)
+    auto p = sphere({x1, 0, 0}, r, m, {v1, 0, 0}), n = sphere({x2, 0, 0}, r, m, {v2, 0, 0});
+    p.v_pred.x = v1 + 0.5 * dt * f1 / m;
+    n.v_pred.x = v2 - 0.5 * dt * f1 / m;
+    SsdemContact c;
+    if (ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c)) return c.force.x;
+    return 0.0;
+  };
+  int contact_steps = 0;
+  for (int step = 0; step < 100000 && !(contact_steps > 0 && f1 == 0.0); step++) {
+    v1 += 0.5 * dt * f1 / m;
+    v2 -= 0.5 * dt * f1 / m;
+    x1 += dt * v1;
+    x2 += dt * v2;
+    f1 = force();
+    if (f1 != 0.0) contact_steps++;
+    v1 += 0.5 * dt * f1 / m;
+    v2 -= 0.5 * dt * f1 / m;
+  }
+  restitution = (v2 - v1) / (2 * v0);
+  duration = contact_steps * dt / tau;
+}
+
+TEST(SsdemContact, HeadOnRestitutionAndDurationAtTauOver50)
+{
+  // The integrator's error at h = tau/50 is O((h/tau)^2) ~ 4e-4 on e and one step (2%)
+  // on the duration: 1% and 2% bound them (the targets).
+  for (double en : {0.5, 0.8, 0.95}) {
+    double e, d;
+    collide(en, 50, e, d);
+    EXPECT_NEAR(e, en, 0.01 * en) << en;
+    EXPECT_NEAR(d, 1.0, 0.02) << en;
+  }
+}
+
+TEST(SsdemContact, RestitutionErrorFallsWithTheStep)
+{
+  double previous = 1.0;
+  for (double steps : {10.0, 20.0, 50.0, 100.0}) {
+    double e, d;
+    collide(0.8, steps, e, d);
+    const double err = std::fabs(e - 0.8) / 0.8;
+    EXPECT_LT(err, previous) << steps;
+    previous = err;
+  }
+}

@@ -61,8 +61,11 @@ struct SsdemTerms {
   int index() const { return damping | friction << 1 | rolling << 2 | twisting << 3; }
 };
 
+// v, omega: the leapfrog's half-step velocities, which advance the tangential spring.
+// v_pred, omega_pred: velocities predicted at the force's time (S12), which the dashpots and
+// the rolling and twisting directions use; equal to v, omega where no prediction is made.
 struct SsdemSphere {
-  Vec3 x, v, omega;
+  Vec3 x, v, omega, v_pred, omega_pred;
   double radius = 0.0, mass = 0.0;
 };
 
@@ -123,16 +126,21 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   const double ln = r - lp;
 
   // velocity of n's surface relative to p's at the contact point
-  const Vec3 u = (n.v - p.v) + ln * cross(nhat, n.omega) + lp * cross(nhat, p.omega);
-  const double un = dot(u, nhat);
-  const Vec3 ut = u - un * nhat;
+  auto surface_velocity = [&](const Vec3 &vp, const Vec3 &wp, const Vec3 &vn, const Vec3 &wn) {
+    return (vn - vp) + ln * cross(nhat, wn) + lp * cross(nhat, wp);
+  };
+  constexpr bool kRates = Damping || Rolling || Twisting;
+  const Vec3 u_pred = kRates ? surface_velocity(p.v_pred, p.omega_pred, n.v_pred, n.omega_pred)
+                             : Vec3();
+  const double un_pred = dot(u_pred, nhat);
+  const Vec3 ut_pred = u_pred - un_pred * nhat;
 
   double sqrt_mu = 0.0;
   if constexpr (Damping || Rolling || Twisting)
     sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
 
   double fn = c.kn * overlap;
-  if constexpr (Damping) fn -= c.cn_factor * sqrt_mu * un;
+  if constexpr (Damping) fn -= c.cn_factor * sqrt_mu * un_pred;
   const double fn_abs = std::fabs(fn);
 
   Vec3 ft;
@@ -146,16 +154,17 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
         const Vec3 twist = (0.5 * dt * dot(p.omega + n.omega, history.normal)) * history.normal;
         spring = rotate_between(rotate_by(spring, twist), history.normal, nhat);
       }
-      spring += dt * ut;
+      const Vec3 u = surface_velocity(p.v, p.omega, n.v, n.omega);
+      spring += dt * (u - dot(u, nhat) * nhat);
     }
     ft = c.kt * spring;
-    if constexpr (Damping) ft += (c.ct_factor * sqrt_mu) * ut;
+    if constexpr (Damping) ft += (c.ct_factor * sqrt_mu) * ut_pred;
     const double ft_max = c.mus * fn_abs;
     const double ft_sq = norm2(ft);
     if (ft_sq > ft_max * ft_max) {
       // slip: the force sits on the Coulomb limit along S (along u_t for an empty spring)
       const double s_len = norm(spring);
-      const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / norm(ut)) * ut;
+      const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / std::sqrt(ft_sq)) * ft;
       ft = ft_max * dir;
       if (c.kt > 0.0) spring = (ft_max / c.kt) * dir;
     }
@@ -179,7 +188,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
     // bouncing contacts, younger than one contact time, feel no rolling or twisting friction
     if (history.age >= c.tau_factor * sqrt_mu) {
       if constexpr (Rolling) {
-        const Vec3 v_rot = lp * cross(p.omega, nhat) - ln * cross(n.omega, nhat);
+        const Vec3 v_rot = lp * cross(p.omega_pred, nhat) - ln * cross(n.omega_pred, nhat);
         const double v_rot_len = norm(v_rot);
         if (v_rot_len > 0.0) {
           // one lever arm (the reduced radius) for both, so the couple conserves spin
@@ -190,7 +199,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
         }
       }
       if constexpr (Twisting) {
-        const double w_rel = dot(n.omega - p.omega, nhat);
+        const double w_rel = dot(n.omega_pred - p.omega_pred, nhat);
         if (w_rel != 0.0) {
           const double rc = std::sqrt(std::fmax(p.radius * p.radius - lp * lp, 0.0));
           const Vec3 m = (std::copysign(c.mut * fn_abs * rc, w_rel)) * nhat;

@@ -1,0 +1,63 @@
+/* pkddem: internal fix holding pair_style ssdem's per-atom state, so that it travels with the
+   atoms through neighbor rebuilds, migration between ranks and restart files:
+   - the contact history (core/contact_history_store.h);
+   - the velocities at the end of the last step, from which S12's predicted velocities at the
+     force's time are made for the dashpots (v(t+h) ~ 2 v(t+h/2) - v(t)). */
+#ifndef LMP_FIX_SSDEM_STATE_H
+#define LMP_FIX_SSDEM_STATE_H
+
+#include "fix.h"
+
+#include "core/contact_history_store.h"
+
+namespace LAMMPS_NS {
+
+class PairSSDEM;
+
+class FixSsdemState : public Fix {
+ public:
+  static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
+
+  FixSsdemState(class LAMMPS *, int, char **);
+  ~FixSsdemState() override;
+  int setmask() override;
+  void setup_pre_force(int) override;
+  void setup(int) override;
+  void setup_post_neighbor() override { post_neighbor(); }
+  void pre_exchange() override;
+  void min_pre_exchange() override { pre_exchange(); }
+  void post_neighbor() override;
+  void min_post_neighbor() override { post_neighbor(); }
+  void pre_force(int) override;
+  void end_of_step() override;
+  void post_run() override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+
+  PairSSDEM *pair;                      // set by the pair style that owns this fix
+  pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
+  // per atom (owned and ghost): v, omega at the end of the last step, then, from pre_force on,
+  // their predictions at the force's time
+  double **rate_velocity;
+
+ private:
+  bool keeps_history() const;
+  bool predicts() const;
+  void save_history();
+  void record_end_velocities();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

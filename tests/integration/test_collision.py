@@ -1,0 +1,177 @@
+"""Head-on collision of two spheres with pair_style ssdem: restitution and contact duration.
+
+While the spheres overlap the normal law is a linear spring-dashpot, F = kn x + Cn dx/dt with
+Cn = 2 zeta sqrt(kn mu) (ssdem_contact.h; the force is not clipped at zero). Its exact solution
+starting at x = 0 with closing speed v0 is x(t) = v0/wd exp(-zeta w0 t) sin(wd t), so the spheres
+separate after exactly tau = pi/wd = pi sqrt(mu/kn)/sqrt(1-zeta^2) with relative speed en*v0.
+Whatever the deck measures beyond that is the error of the time integration (velocity Verlet,
+fix nve/sphere, damping evaluated with the half-step velocity) and of sampling the contact at
+steps, which must vanish as h -> 0."""
+
+import math
+
+import numpy as np
+
+import pkdtest
+
+DENSITY = 2500.0    # kg/m^3, glass
+KN = 1.0e4          # N/m
+V0 = 0.2            # m/s closing speed: peak overlap v0 sqrt(mu/kn) ~ 1.5% of R, below the 3% alarm
+
+
+def mass(r):
+    return DENSITY * 4.0 / 3.0 * math.pi * r**3    # as LAMMPS' "set density" for a 3d sphere
+
+
+def zeta(en):
+    ln_e = math.log(en)
+    return -ln_e / math.sqrt(math.pi**2 + ln_e**2)
+
+
+def contact_time(en, mu, kn=KN):
+    return math.pi * math.sqrt(mu / kn) / math.sqrt(1.0 - zeta(en) ** 2)
+
+
+DECK = """
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -0.2 0.2 -0.2 0.2 -0.2 0.2
+create_box 1 box
+create_atoms 1 single {x1:.17g} 0 0
+create_atoms 1 single {x2:.17g} 0 0
+set atom 1 diameter {d1:.17g} density {rho:.17g}
+set atom 2 diameter {d2:.17g} density {rho:.17g}
+velocity all set 0 0 0
+set atom 1 vx {v1:.17g}
+set atom 2 vx {v2:.17g}
+pair_style ssdem check no
+pair_coeff * * kn {kn:.17g} en {en:.17g}
+neighbor {skin:.17g} bin
+fix 1 all nve/sphere
+timestep {h:.17g}
+variable sep equal x[2]-x[1]
+variable t equal step*dt
+fix trace all print 1 "${{t}} ${{sep}}" file trace.txt screen no
+thermo 0
+run {steps}
+variable m1 equal mass[1]
+variable m2 equal mass[2]
+print "PKD v1 $(vx[1]:%.17g)"
+print "PKD v2 $(vx[2]:%.17g)"
+print "PKD m1 $(v_m1:%.17g)"
+print "PKD m2 $(v_m2:%.17g)"
+"""
+
+
+def collide(name, en, r1=0.01, r2=0.01, steps_per_tau=50.0, nprocs=1):
+    """Runs one head-on collision; returns (restitution, measured duration, tau, extra info)."""
+    m1, m2 = mass(r1), mass(r2)
+    mu = m1 * m2 / (m1 + m2)
+    tau = contact_time(en, mu)
+    h = tau / steps_per_tau
+    gap = 0.1 * min(r1, r2)                     # free flight of ~ a few tau before contact
+    steps = int(math.ceil((gap / V0 + 2.0 * tau) / h))
+    v1 = V0 * m2 / (m1 + m2)                    # zero total momentum, closing speed V0
+    v2 = -V0 * m1 / (m1 + m2)
+    deck = DECK.format(x1=-(r1 + gap / 2), x2=r2 + gap / 2, d1=2 * r1, d2=2 * r2, rho=DENSITY,
+                       v1=v1, v2=v2, kn=KN, en=en, skin=0.2 * min(r1, r2), h=h, steps=steps)
+    res = pkdtest.run(deck, name, nprocs=nprocs)
+    # the deck's masses are the ones the physics used; the analytic tau must use them too
+    m1, m2 = res["m1"], res["m2"]
+    mu = m1 * m2 / (m1 + m2)
+    tau = contact_time(en, mu)
+    e = -(res["v2"] - res["v1"]) / (v2 - v1)
+
+    t, sep = np.loadtxt(res.workdir / "trace.txt", comments="#", unpack=True)
+    x = r1 + r2 - sep                           # overlap at each step
+    inside = np.nonzero(x > 0.0)[0]
+    assert inside.size > 0, "the spheres never touched"
+    i, j = inside[0], inside[-1]
+    assert np.all(x[i:j + 1] > 0.0), "contact broke and re-formed: not a single collision"
+    assert j + 1 < len(x), "still in contact at the end of the run"
+    # overlap crosses zero between steps i-1, i (entry) and j, j+1 (exit): interpolate linearly.
+    # Before entry the motion is free (exactly linear); at exit |dx/dt| = en v0, so the linear
+    # interpolation errs by O(h^2 x''/x'), below 1e-4 tau at h = tau/50.
+    t_in = t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1])
+    t_out = t[j] + (t[j + 1] - t[j]) * x[j] / (x[j] - x[j + 1])
+    p_final = m1 * res["v1"] + m2 * res["v2"]
+    return e, t_out - t_in, tau, {"p_final": p_final, "p_scale": m1 * abs(v1) + m2 * abs(v2)}
+
+
+def check_collision(name, en, r1=0.01, r2=0.01):
+    e, duration, tau, info = collide(name, en, r1, r2)
+    # 1%: the requirement. At h = tau/50 the integrator's error in e is measured well below it
+    # (see case_error_against_timestep: the error is O(h/tau), a few 1e-3 at tau/50).
+    err_e = pkdtest.assert_close(e, en, 0.01, f"restitution, en={en}")
+    # 2%: the requirement. The contact is resolved to O(h^2) by interpolating the overlap's
+    # zero crossings; what remains is the integrator's O(h/tau) error in the contact dynamics.
+    err_t = pkdtest.assert_close(duration, tau, 0.02, f"contact duration, en={en}")
+    # momentum: the pair forces are equal and opposite, so the total stays at its initial zero
+    # to round-off of the velocities (|p| terms ~ 1e-3 kg m/s, double precision ~ 1e-16 each).
+    assert abs(info["p_final"]) <= 1e-12 * info["p_scale"], f"momentum {info['p_final']}"
+    return f"e={e:.5f} (err {err_e:.2e}), duration/tau={duration / tau:.5f} (err {err_t:.2e})"
+
+
+def case_en_050():
+    return check_collision("collision_en050", 0.5)
+
+
+def case_en_080():
+    return check_collision("collision_en080", 0.8)
+
+
+def case_en_095():
+    return check_collision("collision_en095", 0.95)
+
+
+def case_unequal_spheres():
+    # radii 1 cm and 2 cm of the same glass: masses 1:8, so the reduced mass (not either mass)
+    # sets tau; S12's lever arms differ but play no part in a head-on normal impact
+    return check_collision("collision_unequal", 0.8, r1=0.01, r2=0.02)
+
+
+def case_unequal_spheres_two_ranks():
+    # the same collision on 2 ranks: the spheres sit on either side of the domain split
+    e, duration, tau, _ = collide("collision_unequal_np2", 0.8, r1=0.01, r2=0.02, nprocs=2)
+    pkdtest.assert_close(e, 0.8, 0.01, "restitution on 2 ranks")
+    pkdtest.assert_close(duration, tau, 0.02, "contact duration on 2 ranks")
+    return f"e={e:.5f}, duration/tau={duration / tau:.5f}"
+
+
+def case_error_against_timestep():
+    """The 'error against run time' report: restitution and duration errors against h/tau.
+    Run time is proportional to tau/h (steps per contact)."""
+    fractions = [10, 20, 50, 100, 200]    # steps per contact time
+    notes = []
+    for en in (0.5, 0.8):
+        errors = []
+        print(f"REPORT restitution error against h/tau (en = {en}, equal spheres)")
+        print("REPORT   h/tau     e_measured   |e-en|/en   |T-tau|/tau")
+        for n in fractions:
+            e, duration, tau, _ = collide(f"collision_en{en:g}_h{n}", en, steps_per_tau=n)
+            errors.append(abs(e - en) / en)
+            print(f"REPORT   {1.0 / n:<8.4g}  {e:.7f}   {errors[-1]:.3e}   "
+                  f"{abs(duration - tau) / tau:.3e}")
+        # The error must fall as h shrinks. Asserted from tau/20 down, the range the plugin
+        # accepts without a warning: above it (tau/10) the O(h) errors of opposite sign (the
+        # damping lag of the integrator, the step at which the contact begins and ends) can
+        # cancel by chance, so the coarsest point is reported but not ranked. Each step below
+        # is a factor 2-2.5 in h, for which a first-order (or better) method lowers the error
+        # by 2 or more: a strict decrease is a safe demand.
+        ranked = list(zip(fractions, errors))[1:]
+        for (n1, e1), (n2, e2) in zip(ranked, ranked[1:]):
+            assert e2 < e1, (f"en={en}: restitution error did not fall from h=tau/{n1} "
+                             f"({e1:.3e}) to h=tau/{n2} ({e2:.3e})")
+        # and it converges to en: at tau/200 (4x finer than S12's advice) below 0.5%
+        assert errors[-1] < 0.005, f"en={en}: error at h = tau/200 is {errors[-1]:.3e}"
+        notes.append(f"en={en}: " + ", ".join(f"tau/{n} {err:.1e}"
+                                               for n, err in zip(fractions, errors)))
+    return "; ".join(notes)
+
+
+if __name__ == "__main__":
+    pkdtest.main([case_en_050, case_en_080, case_en_095, case_unequal_spheres,
+                  case_unequal_spheres_two_ranks, case_error_against_timestep])
