@@ -72,6 +72,7 @@ def parse_timing(text):
     """Timing of the last run in a log: loop time, steps, atoms, procs and section averages."""
     loops = list(re.finditer(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms",
                              text))
+    loops = [m for m in loops if int(m.group(3)) > 0]    # not the "run 0" that counts contacts
     if not loops:
         raise ValueError("no Loop time in log")
     m = loops[-1]
@@ -90,6 +91,8 @@ def parse_timing(text):
     b = re.search(r"Neighbor list builds = (\d+)", rest)
     out["builds"] = int(b.group(1)) if b else None
     out["warnings"] = len(re.findall(r"^WARNING", text, re.M))
+    c = re.search(r"^BENCH .* contacts=(\S+)", text, re.M)
+    out["contacts"] = int(float(c.group(1))) if c else None
     return out
 
 
@@ -228,14 +231,14 @@ def write_markdown(args, best, rows, collisions, path, elapsed):
     L.append(f"## Dense bed: {t['atoms']} spheres, {t['steps']} timed steps after {args.warmup} "
              f"warm-up steps, best of {args.repeats}\n")
     L.append("| style | terms | Loop us/atom-step | Pair us/atom-step | Neigh | Comm | Modify | "
-             "Other | pairs in list | list builds |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|")
+             "Other | pairs in list | contacts | list builds |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for s in STYLES:
         b = best[s]
         f = lambda sec: f"{us_per_atom_step(b.get(sec, 0.0), b):.4f}"
         L.append(f"| `{s}` | {LABELS[s]} | {us_per_atom_step(b['loop'], b):.4f} | {f('Pair')} | "
                  f"{f('Neigh')} | {f('Comm')} | {f('Modify')} | {f('Other')} | "
-                 f"{b['neighbors']} | {b['builds']} |")
+                 f"{b['neighbors']} | {b['contacts']} | {b['builds']} |")
     L.append("\nAll columns in microseconds per atom-step (wall time of the rank average, "
              "divided by steps x atoms).\n")
     L.append("## Ratios against the targets\n")

@@ -5,8 +5,8 @@ Cn = 2 zeta sqrt(kn mu) (ssdem_contact.h; the force is not clipped at zero). Its
 starting at x = 0 with closing speed v0 is x(t) = v0/wd exp(-zeta w0 t) sin(wd t), so the spheres
 separate after exactly tau = pi/wd = pi sqrt(mu/kn)/sqrt(1-zeta^2) with relative speed en*v0.
 Whatever the deck measures beyond that is the error of the time integration (velocity Verlet,
-fix nve/sphere, damping evaluated with the half-step velocity) and of sampling the contact at
-steps, which must vanish as h -> 0."""
+fix nve/sphere, the dashpot evaluated with S12's velocity predicted at the force's time) and of
+sampling the contact at steps, which must vanish as h -> 0."""
 
 import math
 
@@ -103,11 +103,15 @@ def collide(name, en, r1=0.01, r2=0.01, steps_per_tau=50.0, nprocs=1):
 
 def check_collision(name, en, r1=0.01, r2=0.01):
     e, duration, tau, info = collide(name, en, r1, r2)
-    # 1%: the requirement. At h = tau/50 the integrator's error in e is measured well below it
-    # (see case_error_against_timestep: the error is O(h/tau), a few 1e-3 at tau/50).
+    # 1%: the requirement. At h = tau/50 the integrator's error in e is measured below it
+    # (case_error_against_timestep: 1.6e-3 for en = 0.5, 5e-4 for en = 0.8, falling as h^2).
+    # Stronger damping is harder: with the dashpot fed the half-step velocity instead of the
+    # predicted one, en = 0.5 comes out 1.5% low at tau/50 and this assertion fails.
     err_e = pkdtest.assert_close(e, en, 0.01, f"restitution, en={en}")
     # 2%: the requirement. The contact is resolved to O(h^2) by interpolating the overlap's
-    # zero crossings; what remains is the integrator's O(h/tau) error in the contact dynamics.
+    # zero crossings; what remains is the integrator's error in the contact dynamics (1e-4 of
+    # tau at tau/50 as measured; an unresolved contact, counted in whole steps, would err by
+    # up to h = 2% of tau, which is why the crossings are interpolated).
     err_t = pkdtest.assert_close(duration, tau, 0.02, f"contact duration, en={en}")
     # momentum: the pair forces are equal and opposite, so the total stays at its initial zero
     # to round-off of the velocities (|p| terms ~ 1e-3 kg m/s, double precision ~ 1e-16 each).
@@ -167,6 +171,12 @@ def case_error_against_timestep():
                              f"({e1:.3e}) to h=tau/{n2} ({e2:.3e})")
         # and it converges to en: at tau/200 (4x finer than S12's advice) below 0.5%
         assert errors[-1] < 0.005, f"en={en}: error at h = tau/200 is {errors[-1]:.3e}"
+        # at second order: S12's predicted velocities make the dashpot consistent to O(h^2),
+        # so halving h (tau/100 -> tau/200) divides the error by ~4 (measured 4.0 for both
+        # en); a first-order scheme (dashpot on the half-step velocity) gives ~2. Asking for
+        # a factor 3 tells them apart with room for the O(h^3) remainder.
+        assert errors[-1] < errors[-2] / 3.0, \
+            f"en={en}: error fell only {errors[-2] / errors[-1]:.2f}x from tau/100 to tau/200"
         notes.append(f"en={en}: " + ", ".join(f"tau/{n} {err:.1e}"
                                                for n, err in zip(fractions, errors)))
     return "; ".join(notes)

@@ -51,7 +51,8 @@ pair_style ssdem
 pair_coeff * * kn {kn:.17g} kt {kt:.17g} en 0.5 et 0.5 mus {mus:.17g} mur {mur:.17g} mut {mut:.17g}
 neighbor {skin:.17g} bin
 fix move mobile {integrator}
-fix push mobile addforce {ft:.17g} 0 {fz:.17g}
+variable ft equal {ftexpr}
+fix push mobile addforce v_ft 0 {fz:.17g}
 timestep {h:.17g}
 compute w all property/atom omegax omegaz
 compute w2 mobile reduce sum c_w[1] c_w[2]
@@ -70,19 +71,24 @@ print "PKD m1 $(mass[1]:%.17g)"
 
 
 def press(name, r1, *, mus=0.0, mur=0.0, mut=0.0, ft=0.0, wx=0.0, wz=0.0, integrator,
-          duration):
+          duration, ramp=0.0):
     """Presses sphere 2 (radius R) onto fixed sphere 1 (radius r1); returns the trace columns
-    t, x, z, vx, wx, wz of sphere 2, and the masses, h and tau."""
+    t, x, z, vx, wx, wz of sphere 2, and the masses, h and tau. The tangential push ft is
+    applied at once, or raised linearly from 0 over the time ramp."""
     m1, m2 = mass(r1), mass(R)
     mu = m1 * m2 / (m1 + m2)
     en = 0.5
     tau = contact_time(en, mu)
     h = tau / 50.0
     x0 = LOAD / KN
+    if ramp > 0.0:    # linear rise, then constant
+        ftexpr = f"{ft:.17g}*(step*dt/{ramp:.17g})*(step*dt<{ramp:.17g})+{ft:.17g}*(step*dt>={ramp:.17g})"
+    else:
+        ftexpr = f"{ft:.17g}"
     half = 1.5 * (r1 + R)
     deck = DECK.format(lo=-half, hi=half, z2=r1 + R - x0, d1=2 * r1, d2=2 * R, rho=DENSITY,
                        wx=wx, wz=wz, kn=KN, kt=KT, mus=mus, mur=mur, mut=mut, skin=0.1 * R,
-                       integrator=integrator, ft=ft, fz=-LOAD, h=h,
+                       integrator=integrator, ftexpr=ftexpr, fz=-LOAD, h=h,
                        steps=int(math.ceil(duration / h)))
     res = pkdtest.run(deck, name)
     trace = np.loadtxt(res.workdir / "trace.txt", comments="#")
@@ -139,6 +145,33 @@ def case_sliding_friction():
     # and it does slide: a stuck sphere moves by ~F_t/kt = 0.26 mm at most
     assert x[-1] > 10 * ft / KT, f"displacement {x[-1]} is not sliding"
     return f"a = {a_measured:.5g} m/s^2 vs {a_expected:.5g} (err {err:.1e})"
+
+
+def case_threshold_quasistatic():
+    """The push raised slowly to 0.95 and to 1.05 times mu_s |F_N|: the threshold itself."""
+    ramp = 0.1    # s: 8 tangential periods (2 pi sqrt(m/kt) = 12 ms), so the spring follows
+    # the push with a dynamic excess of ~F_t/(ramp w_t) = 2% of F_t, damped: the force stays
+    # below 0.95*1.02 < 1 of the limit in the first run and passes it in the second
+    out = []
+    for frac, name in ((0.95, "friction_below"), (1.05, "friction_above")):
+        ft = frac * MUS * LOAD
+        (t, x, z, vx, _, _), _, m2, h, _ = press(name, R_BIG, mus=MUS, ft=ft, integrator="nve",
+                                                 duration=2 * ramp, ramp=ramp)
+        x_spring = ft / KT
+        if frac < 1:
+            # held: resting where kt S = F_t, to 1e-3 as in case_static_friction_holds (the
+            # ramp's end leaves a 2% oscillation that decays as exp(-112/s * 0.1 s) = 1e-5)
+            pkdtest.assert_close(x[-1], x_spring, 1e-3, "displacement held at 0.95 mu_s F_N")
+            assert abs(vx[-1]) < 1e-4, f"still moving at 0.95 mu_s F_N: {vx[-1]}"
+            out.append(f"0.95: rests at {x[-1] / x_spring:.5f} F_t/kt")
+        else:
+            # slides: the push passes the limit at t = ramp/1.05 and the net force grows from
+            # there, so within the hold the sphere slides far beyond any spring stretch
+            # (~x_spring = 0.18 mm) and keeps speeding up
+            assert x[-1] > 10 * x_spring, f"not sliding at 1.05 mu_s F_N: x = {x[-1]}"
+            assert vx[-1] > vx[len(vx) * 3 // 4] > 0, "not accelerating at 1.05 mu_s F_N"
+            out.append(f"1.05: slid {x[-1] * 1e3:.2f} mm")
+    return ", ".join(out)
 
 
 # --- (b), (c) twisting and rolling friction -------------------------------------------------
@@ -228,5 +261,6 @@ def case_rolling_and_twisting_together():
 
 
 if __name__ == "__main__":
-    pkdtest.main([case_static_friction_holds, case_sliding_friction, case_twisting_friction,
+    pkdtest.main([case_static_friction_holds, case_sliding_friction, case_threshold_quasistatic,
+                  case_twisting_friction,
                   case_rolling_friction, case_rolling_and_twisting_together])

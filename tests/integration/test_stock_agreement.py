@@ -392,8 +392,8 @@ compute rke all erotate/sphere
 variable zmean equal xcm(all,z)
 variable tke equal c_ke+c_rke
 thermo_style custom step c_ke c_rke v_zmean
-fix kp all print {nprint} "PKD ke_$(step) $(v_tke:%.10g)" screen no
-thermo 2500
+fix kp all print {nprint} "PKD ke_$(step) $(v_tke:%.10g)"
+thermo 10000
 {reports}
 """
 
@@ -401,66 +401,91 @@ N_SETTLE = 360
 SETTLE_DT = 2.5e-4            # contact time tau = 0.011 for kn = 2e4, en = 0.5: h = tau/44
 SETTLE_KN, SETTLE_KT = 2.0e4, 2.0e4 * 2 / 7
 SETTLE_EN, SETTLE_ET, SETTLE_MUS = 0.5, 0.5, 0.5
-T_REPORT = (2.5, 5.0, 7.5, 10.0, 15.0)
+SETTLE_T = 15.0
+PRINT_EVERY = 400             # KE every 0.1 time units
+SEED = 2971
 
 
-def settle_runs():
-    steps_done = 0
-    reports = []
-    for k, t in enumerate(T_REPORT):
-        n = int(round(t / SETTLE_DT)) - steps_done
-        steps_done += n
-        reports.append(f"run {n}\nprint \"PKD ke{k} $(v_tke:%.10g)\"\n"
-                       f"print \"PKD zmean{k} $(v_zmean:%.10g)\"")
+def settle_run(style, seed=SEED, tag=""):
     cn, ct = dashpots(SETTLE_KN, SETTLE_KT, SETTLE_EN, SETTLE_ET)
-    out = {}
-    for style in STYLES:
-        pair = pair_lines(style, kn=SETTLE_KN, kt=SETTLE_KT, en=SETTLE_EN, et=SETTLE_ET,
-                          mus=SETTLE_MUS)
-        deck = SETTLE.format(dt=SETTLE_DT, pair=pair, kn=SETTLE_KN, kt=SETTLE_KT,
-                             gn=cn / MEFF, gt=ct / MEFF, reports="\n".join(reports))
-        out[style] = pkdtest.run(deck, f"stock_settle_{style}")
-    return out
+    pair = pair_lines(style, kn=SETTLE_KN, kt=SETTLE_KT, en=SETTLE_EN, et=SETTLE_ET,
+                      mus=SETTLE_MUS)
+    deck = SETTLE.format(dt=SETTLE_DT, pair=pair, kn=SETTLE_KN, kt=SETTLE_KT, seed=seed,
+                         gn=cn / MEFF, gt=ct / MEFF, nprint=PRINT_EVERY,
+                         reports=f"run {int(round(SETTLE_T / SETTLE_DT))}\n"
+                                 f"print \"PKD zmean $(v_zmean:%.10g)\"\n")
+    r = pkdtest.run(deck, f"stock_settle_{style}{tag}")
+    series = sorted((int(k[3:]) * SETTLE_DT, v) for k, v in r.values.items()
+                    if k.startswith("ke_"))
+    return r, series
+
+
+def decay_times(series, fractions=(0.1, 0.01, 0.001)):
+    """For each fraction f: the first time after the peak at which KE falls below f * peak."""
+    tpeak, peak = max(series, key=lambda tv: tv[1])
+    out = []
+    for f in fractions:
+        t = next((t for t, v in series if t > tpeak and v < f * peak), math.inf)
+        out.append(t)
+    return tpeak, peak, out
+
+
+L_BOX = 6 * 1.25
+
+
+def packing_fraction(zmean):
+    # a bed of height H on the floor has its centre of mass at H/2 (uniform density)
+    return N_SETTLE * math.pi / 6.0 / (L_BOX * L_BOX * 2.0 * zmean)
+
+
+SEEDS = (2971, 1234, 777)
 
 
 def test_settling_macroscopic():
-    runs = settle_runs()
-    last = len(T_REPORT) - 1
-    L = 6 * 1.25
-    vol = N_SETTLE * math.pi / 6.0
+    """Each style settles the same three initial beds (seeds of the random displacements);
+    the means over the three beds are compared. Measured while writing this test (12 beds:
+    4 seeds x 3 styles): phi = 0.568 with a scatter of 0.85% (std) between beds, and of up to
+    2.9% between two styles on the same bed, since the styles differ microscopically (lever
+    arms, spring rotation, the direction of the sliding force: S12 puts it along S, stock
+    along the trial force) and settling is chaotic; decay times scatter by ~5% (t_10, t_1) and
+    ~10% (t_0.1) between styles on one bed. Sensitivity (ssdem, same 3 beds): mus = 0 gives
+    phi +8%, t_1 +12%, t_0.1 +21%; mus halved gives phi +1.5%; en 0.5 -> 0.7 moves the decay
+    times by 3-5%. So this check catches a lost or badly mapped friction; damping and spring
+    mappings are pinned exactly by the run-0 comparison above."""
+    phis = {s: [] for s in STYLES}
+    peaks = {s: [] for s in STYLES}
+    times = {s: [] for s in STYLES}
+    for seed in SEEDS:
+        for style in STYLES:
+            r, series = settle_run(style, seed, f"_{seed}")
+            tpeak, peak, tt = decay_times(series)
+            # each bed settles: KE fell by 1e3 from its peak before the end
+            assert tt[-1] < SETTLE_T, f"{style} seed {seed}: bed not settled by t = {SETTLE_T}"
+            phis[style].append(packing_fraction(r["zmean"]))
+            peaks[style].append(peak)
+            times[style].append(tt)
 
-    def phi(r):
-        # a bed of height H on the floor has its centre of mass at H/2 (uniform density)
-        return vol / (L * L * 2.0 * r[f"zmean{last}"])
+    def mean(v):
+        return sum(v) / len(v)
 
-    notes = []
-    ss = runs["ssdem"]
+    phi = {s: mean(v) for s, v in phis.items()}
+    peak = {s: mean(v) for s, v in peaks.items()}
+    tdec = {s: [mean([t[k] for t in v]) for k in range(3)] for s, v in times.items()}
     for style in ("hooke", "granular"):
-        o = runs[style]
-        # Packing fraction of the settled bed (phi ~ 0.6): the three models share the normal
-        # law exactly and differ in O(overlap/R) ~ 1e-3 lever arms, the spring rotation and the
-        # slip rule of an empty spring; the final packing of 360 chaotically colliding spheres
-        # varies by about 1% between microscopically different histories (measured: ssdem with
-        # other random seeds gave phi within 0.7%, stock styles within 1%). 3% relative allows
-        # that scatter and still fails for a wrong friction or damping mapping (mus = 0 gives a
-        # 5-8% denser bed, en wrong by 0.2 changes the settling time by far more).
-        pkdtest.assert_close(phi(o), phi(ss), 0.03, f"packing fraction {style} vs ssdem")
-        # Kinetic energy: during the fall (t = 2.5) it is set by gravity and the first
-        # impacts; 10% relative. Later it decays by orders of magnitude with large relative
-        # fluctuations: compare its logarithm within a factor of 3 and check both have decayed
-        # by at least 1e3 from the fall peak by t = 15 (a settled bed).
-        pkdtest.assert_close(o["ke0"], ss["ke0"], 0.10, f"KE at t=2.5, {style} vs ssdem")
-        for k in range(1, len(T_REPORT) - 1):
-            ratio = o[f"ke{k}"] / ss[f"ke{k}"]
-            assert 1 / 3 <= ratio <= 3, f"KE at t={T_REPORT[k]}: {style}/ssdem = {ratio:.3g}"
-        notes.append(f"{style}: phi {phi(o):.4f} KE " +
-                     " ".join(f"{o[f'ke{k}']:.3g}" for k in range(len(T_REPORT))))
-    for style, r in runs.items():
-        peak = max(r[f"ke{k}"] for k in range(len(T_REPORT)))
-        assert r[f"ke{last}"] < 1e-3 * peak, f"{style}: bed not settled: KE {r[f'ke{last}']}"
-    notes.insert(0, f"ssdem: phi {phi(ss):.4f} KE " +
-                 " ".join(f"{ss[f'ke{k}']:.3g}" for k in range(len(T_REPORT))))
-    return "; ".join(notes)
+        # mean packing fraction of 3 beds: difference scatter ~0.85% * sqrt(2/3) = 0.7% (std);
+        # 2% is ~3 sigma and a quarter of the mus = 0 shift.
+        pkdtest.assert_close(phi[style], phi["ssdem"], 0.02, f"packing fraction {style}/ssdem")
+        # KE peak (t ~ 2.5: the fall, first impacts on the floor): measured 2-3% systematically
+        # higher for ssdem (the models' sliding rules differ by definition); 5%.
+        pkdtest.assert_close(peak[style], peak["ssdem"], 0.05, f"KE peak {style}/ssdem")
+        # KE decay: the times at which KE falls below 10%, 1%, 0.1% of its peak. 3-bed means
+        # scatter ~3% (t_10, t_1) and ~6% (t_0.1): tolerances 6%, 8%, 12%; mus = 0 moves t_1 and
+        # t_0.1 by 12% and 21%.
+        for f, t, t0, tol in zip((0.1, 0.01, 0.001), tdec[style], tdec["ssdem"],
+                                 (0.06, 0.08, 0.12)):
+            pkdtest.assert_close(t, t0, tol, f"time to KE/peak < {f}, {style}/ssdem")
+    return "; ".join(f"{s}: phi {phi[s]:.4f} KE peak {peak[s]:.4g} t_10,1,0.1 = " +
+                     ",".join(f"{t:.2f}" for t in tdec[s]) for s in STYLES)
 
 
 if __name__ == "__main__":

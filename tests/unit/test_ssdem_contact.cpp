@@ -214,7 +214,8 @@ TEST(SsdemContact, VariantsWithoutATermEqualTheTermAtZero)
 // Integrates a head-on collision with the kernel and velocity Verlet (LAMMPS's scheme, with
 // the dashpot fed predicted velocities as pair_style ssdem does): returns the restitution and
 // the contact duration in units of the analytic tau.
-static void collide(double en, double steps_per_tau, double &restitution, double &duration)
+static void collide(double en, double steps_per_tau, double &restitution, double &duration,
+                    double gap = 1e-5)
 {
   const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5;
   const double mu = 0.5 * m;
@@ -223,7 +224,7 @@ static void collide(double en, double steps_per_tau, double &restitution, double
   const auto prm = params(kn, en);
   SsdemTerms t;
   t.damping = true;
-  double x1 = -r - 1e-5, x2 = r + 1e-5, v1 = v0, v2 = -v0, f1 = 0;
+  double x1 = -r - 0.5 * gap, x2 = r + 0.5 * gap, v1 = v0, v2 = -v0, f1 = 0;
   SsdemHistory h;
   auto force = [&]() {
     // S12's prediction of the velocities at the force's time: v(t+h) ~ v(t+h/2) + h/2 a(t)
@@ -271,4 +272,22 @@ TEST(SsdemContact, RestitutionErrorFallsWithTheStep)
     EXPECT_LT(err, previous) << steps;
     previous = err;
   }
+}
+
+TEST(SsdemContact, RestitutionDoesNotDependOnWhereInAStepTheContactStarts)
+{
+  // Without the dashpot's entry/exit weighting the error would swing by 2 zeta h/tau = 1.7%
+  // at en = 0.5, h = tau/50 as the first overlap moves through a step; with it, the spread
+  // is O((h/tau)^2), measured 5e-4: 0.2% bounds it with margin.
+  const double en = 0.5;
+  double lo = 1.0, hi = 0.0;
+  for (int k = 0; k < 10; k++) {
+    double e, d;
+    const double step_travel = 1.0 * contact_time(1e4, en, 0.005) / 50;    // 2 v0 h
+    collide(en, 50, e, d, 1e-5 + 0.1 * k * step_travel);
+    lo = std::min(lo, e);
+    hi = std::max(hi, e);
+  }
+  EXPECT_LT((hi - lo) / en, 0.002);
+  EXPECT_NEAR(0.5 * (hi + lo), en, 0.003 * en);
 }

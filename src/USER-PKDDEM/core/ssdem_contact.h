@@ -139,8 +139,23 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   if constexpr (Damping || Rolling || Twisting)
     sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
 
+  // The dashpot force jumps where a contact begins and ends: its impulse over the step must
+  // count only the time in contact, or the restitution is off by O(zeta h / tau) (2% at
+  // h = tau/50 for en = 0.5) depending on where in a step the surfaces meet. The kick of this
+  // force covers [t - h/2, t + h/2]; at the first step of a contact it covers instead the time
+  // since the surfaces met (x / |u_n| over the last drift, whose velocity is v), at the last
+  // one the time until they part (over the next drift, whose velocity is extrapolated).
+  double dashpot_weight = 1.0;
+  if constexpr (Damping) {
+    const double un_drift = dot(surface_velocity(p.v, p.omega, n.v, n.omega), nhat);
+    const double un_next = 2.0 * un_pred - un_drift;
+    const double since_met = -un_drift * dt > overlap ? overlap / (-un_drift * dt) : 0.5;
+    const double until_parted = un_next * dt > overlap ? overlap / (un_next * dt) : 0.5;
+    dashpot_weight = since_met + until_parted;
+  }
+
   double fn = c.kn * overlap;
-  if constexpr (Damping) fn -= c.cn_factor * sqrt_mu * un_pred;
+  if constexpr (Damping) fn -= dashpot_weight * c.cn_factor * sqrt_mu * un_pred;
   const double fn_abs = std::fabs(fn);
 
   Vec3 ft;
@@ -158,7 +173,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
       spring += dt * (u - dot(u, nhat) * nhat);
     }
     ft = c.kt * spring;
-    if constexpr (Damping) ft += (c.ct_factor * sqrt_mu) * ut_pred;
+    if constexpr (Damping) ft += (dashpot_weight * c.ct_factor * sqrt_mu) * ut_pred;
     const double ft_max = c.mus * fn_abs;
     const double ft_sq = norm2(ft);
     if (ft_sq > ft_max * ft_max) {
