@@ -79,6 +79,8 @@ def parse_timing(text):
     out = {"loop": float(m.group(1)), "procs": int(m.group(2)), "steps": int(m.group(3)),
            "atoms": int(m.group(4))}
     rest = text[m.end():]
+    cpu = re.search(r"^(\S+)% CPU use", rest, re.M)
+    out["cpu"] = float(cpu.group(1)) if cpu else float("nan")
     for sec in SECTIONS:
         s = re.search(rf"^{sec}\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)", rest, re.M)
         if s:
@@ -106,17 +108,31 @@ def run_bed(args):
     lammps(BED_DECK, RESULTS / "bed_settle.log", {"style": "settle", "data": BED_DATA})
     print(f"  settled in {time.time() - t0:.1f} s", flush=True)
 
+    # Repeats interleave the styles, so that a slow spell of the machine hits them alike; a run
+    # whose CPU use (LAMMPS's "% CPU use": CPU time / wall time of the loop) shows it shared its
+    # core with another process is run again, at most twice. The best wall time is kept.
     best = {}
     for rep in range(args.repeats):
         for style in STYLES:
-            log = RESULTS / f"bed_{style}_np{args.np}_r{rep + 1}.log"
-            t = parse_timing(lammps(BED_DECK, log,
-                                    {"style": style, "data": BED_DATA, "warmup": args.warmup,
-                                     "steps": args.steps}, nprocs=args.np))
-            print(f"  repeat {rep + 1} {style:14s} loop {us_per_atom_step(t['loop'], t):.4f}"
-                  f"  pair {us_per_atom_step(t['Pair'], t):.4f} us/atom-step", flush=True)
+            for attempt in range(3):
+                log = RESULTS / f"bed_{style}_np{args.np}_r{rep + 1}.log"
+                t = parse_timing(lammps(BED_DECK, log,
+                                        {"style": style, "data": BED_DATA,
+                                         "warmup": args.warmup, "steps": args.steps},
+                                        nprocs=args.np))
+                busy = t["cpu"] < args.min_cpu
+                print(f"  repeat {rep + 1} {style:14s} loop {us_per_atom_step(t['loop'], t):.4f}"
+                      f"  pair {us_per_atom_step(t['Pair'], t):.4f} us/atom-step"
+                      f"  ({t['cpu']:.0f}% CPU{', shared core: again' if busy and attempt < 2 else ''})",
+                      flush=True)
+                if not busy:
+                    break
             if style not in best or t["loop"] < best[style]["loop"]:
                 best[style] = t
+    for style in STYLES:
+        if best[style]["cpu"] < args.min_cpu:
+            print(f"WARNING: the best {style} run had {best[style]['cpu']:.0f}% CPU: the machine "
+                  f"was busy, its figures are upper bounds", flush=True)
     return best
 
 
@@ -231,14 +247,14 @@ def write_markdown(args, best, rows, collisions, path, elapsed):
     L.append(f"## Dense bed: {t['atoms']} spheres, {t['steps']} timed steps after {args.warmup} "
              f"warm-up steps, best of {args.repeats}\n")
     L.append("| style | terms | Loop us/atom-step | Pair us/atom-step | Neigh | Comm | Modify | "
-             "Other | pairs in list | contacts | list builds |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+             "Other | pairs in list | contacts | list builds | CPU use |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for s in STYLES:
         b = best[s]
         f = lambda sec: f"{us_per_atom_step(b.get(sec, 0.0), b):.4f}"
         L.append(f"| `{s}` | {LABELS[s]} | {us_per_atom_step(b['loop'], b):.4f} | {f('Pair')} | "
                  f"{f('Neigh')} | {f('Comm')} | {f('Modify')} | {f('Other')} | "
-                 f"{b['neighbors']} | {b['contacts']} | {b['builds']} |")
+                 f"{b['neighbors']} | {b['contacts']} | {b['builds']} | {b['cpu']:.0f}% |")
     L.append("\nAll columns in microseconds per atom-step (wall time of the rank average, "
              "divided by steps x atoms).\n")
     L.append("## Ratios against the targets\n")
@@ -247,6 +263,9 @@ def write_markdown(args, best, rows, collisions, path, elapsed):
     for a, b, what, r, target, verdict in rows:
         L.append(f"| {a} / {b} | {'Loop (whole step)' if what == 'loop' else 'Pair time'} | "
                  f"{r:.3f} | <= {target:g} | **{verdict}** |")
+    if not collisions:
+        path.write_text("\n".join(L) + "\n")
+        return
     L.append("\n## Error against run time (head-on collision, equal spheres)\n")
     L.append("Cost per collision: tau/h steps; `bed us/atom/tau` is what resolving one contact "
              "time costs per atom of the bed above (ssdem_full Loop us/atom-step x tau/h).\n")
@@ -269,6 +288,9 @@ def main():
                     help="untimed steps first (> tau/h = 50, so ssdem's rolling and twisting "
                          "are live)")
     ap.add_argument("--repeats", type=int, default=3, help="interleaved repeats; best is kept")
+    ap.add_argument("--min-cpu", type=float, default=90.0,
+                    help="a run below this %% CPU use (core shared with another process) is "
+                         "repeated, at most twice")
     ap.add_argument("--en", type=float, nargs="+", default=[0.5, 0.8, 0.95])
     ap.add_argument("--fractions", type=int, nargs="+", default=[10, 20, 50, 100, 200],
                     help="tau/h values of the collision study")

@@ -1,0 +1,61 @@
+"""The README's minimal deck and examples/settle run as documented and give sane physics."""
+
+import re
+import shutil
+
+import pkdtest
+
+
+def readme_minimal_deck_settles_beads_on_the_floor():
+    text = (pkdtest.ROOT / "README.md").read_text()
+    deck = re.search(r"A minimal deck:\n\n```\n(.*?)```", text, re.S).group(1)
+    deck += ('variable zmin equal bound(all,zmin)\n'
+             'print "PKD ke $(ke)"\nprint "PKD atoms $(atoms)"\nprint "PKD zmin $(v_zmin)"\n')
+    run = pkdtest.run(deck, "readme_deck")
+    assert run["atoms"] == 200, "beads were lost"
+    # 200 beads of 1.31 g fell ~2.5 cm on average: 0.064 J of potential energy. After 0.2 s,
+    # twice the fall time, damping and friction must have taken nearly all of it.
+    assert run["ke"] < 0.01 * 0.064, run["ke"]
+    # resting on the floor: no centre below the floor by more than a 3% overlap of the radius
+    assert run["zmin"] > 0.005 * 0.97, run["zmin"]
+    return f"ke {run['ke']:.2e} J"
+
+
+def settle_example_reaches_a_random_packing():
+    work = pkdtest.WORK / "settle"
+    if work.exists():
+        shutil.rmtree(work)
+    shutil.copytree(pkdtest.ROOT / "examples" / "settle", work,
+                    ignore=shutil.ignore_patterns("*.png", "*.dat", "dump.*", "log.*"))
+    deck = (work / "in.settle").read_text()
+    run = pkdtest.run(deck, "settle", files=None)
+    m = re.search(r"settled: (\d+) beads, bed top at (\S+) m, packing fraction (\S+), "
+                  r"kinetic energy (\S+) J", run.output)
+    assert m, run.output[-2000:]
+    beads, phi, ke = int(m.group(1)), float(m.group(3)), float(m.group(4))
+    assert beads == 1377
+    # Monodisperse frictional spheres poured under gravity pack between random loose (0.55)
+    # and random close (0.64) packing; the mean-height estimate and the flat floor shift it by
+    # a few percent, hence the bounds 0.52 and 0.66.
+    assert 0.52 < phi < 0.66, phi
+    # nearly at rest: kinetic energy below 1e-3 of the potential energy released (~0.03 J:
+    # 1377 beads of 0.16 g falling ~1.5 cm)
+    assert ke < 3e-5, ke
+    contacts = (run.workdir / "dump.contacts").read_text().split("ITEM: ENTRIES")[1]
+    rows = [line.split() for line in contacts.strip().splitlines()[1:]]
+    fn = [float(r[3]) for r in rows]
+    # a frictional packing at rest has a mean coordination number between 4 (isostatic with
+    # friction) and 6 (frictionless); floor contacts count for the beads
+    coordination = 2 * len(rows) / beads
+    assert 4 <= coordination <= 7, coordination
+    # at rest the contacts are repulsive: an attractive normal force (dashpot beating spring)
+    # only on the few contacts still opening or closing, and small against the bed's weight
+    attractive = [f for f in fn if f < 0]
+    assert len(attractive) < 0.01 * len(fn), len(attractive)
+    assert min(fn) > -0.01 * max(fn), min(fn)
+    return f"packing fraction {phi:.3f}, coordination {coordination:.2f}"
+
+
+if __name__ == "__main__":
+    pkdtest.main([readme_minimal_deck_settles_beads_on_the_floor,
+                  settle_example_reaches_a_random_packing])
