@@ -268,12 +268,15 @@ def write_markdown(args, best, rows, collisions, path, elapsed):
         return
     L.append("\n## Error against run time (head-on collision, equal spheres)\n")
     L.append("Cost per collision: tau/h steps; `bed us/atom/tau` is what resolving one contact "
-             "time costs per atom of the bed above (ssdem_full Loop us/atom-step x tau/h).\n")
+             "time costs per atom of the bed above at that step (Loop us/atom-step of the bed's "
+             "matching style, ssdem_plain or hooke_history, x tau/h).\n")
     L.append("| style | en | h/tau | e measured | abs(e-en)/en | steps per contact | "
              "2-sphere run: us/step | bed us/atom/tau |")
     L.append("|---|---|---|---|---|---|---|---|")
-    bed_cost = us_per_atom_step(best["ssdem_full"]["loop"], best["ssdem_full"])
+    bed_style = {"ssdem": "ssdem_plain", "hooke_history": "hooke_history"}
     for c in collisions:
+        b = best[bed_style[c["style"]]]
+        bed_cost = us_per_atom_step(b["loop"], b)
         L.append(f"| {c['style']} | {c['en']:g} | 1/{c['n']} | {c['e']:.6f} | {c['err']:.2e} | "
                  f"{c['n']} | {c['us_step']:.2f} | {bed_cost * c['n']:.1f} |")
     L.append("\n![restitution error](restitution_error.png)\n")
