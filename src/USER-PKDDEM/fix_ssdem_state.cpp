@@ -11,24 +11,24 @@
 #include "memory.h"
 
 #include <algorithm>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int NRATE = 6;    // vx vy vz wx wy wz
-
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size),
-    rate_velocity(nullptr)
+    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), velocities(nullptr),
+    comm_first(0), comm_count(0)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
   restart_peratom = 1;
   create_attribute = 1;
   maxexchange_dynamic = 1;
-  maxexchange = NRATE + 1;
-  comm_forward = NRATE;
+  maxexchange = NCOLUMNS + 1;
+  comm_forward = PREDICTED + 6;    // at most the drift and predicted columns
   grow_arrays(atom->nmax);
+  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
 }
@@ -37,7 +37,7 @@ FixSsdemState::~FixSsdemState()
 {
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(rate_velocity);
+  memory->destroy(velocities);
 }
 
 int FixSsdemState::setmask()
@@ -64,7 +64,7 @@ void FixSsdemState::save_history()
 {
   if (!keeps_history()) return;
   pair->save_history(store);
-  maxexchange = NRATE + store.max_packed_size(atom->nlocal);
+  maxexchange = NCOLUMNS + store.max_packed_size(atom->nlocal);
 }
 
 // before atoms migrate, the list's slots are copied to the atoms that travel
@@ -79,24 +79,40 @@ void FixSsdemState::post_neighbor()
 void FixSsdemState::post_run() { save_history(); }
 
 /* ----------------------------------------------------------------------
-   velocity prediction: end_of_step records v(t); pre_force, with v = v(t+h/2),
-   predicts v(t+h) = v(t+h/2) + (h/2) a(t) = 2 v(t+h/2) - v(t) and sends it to ghosts.
-   Setup forces use the velocities as they are, which are full-step ones.
+   velocity prediction. end_of_step records v(t). pre_force, with v = v(t+h/2), takes it as
+   the drift velocity and predicts v(t+h) = v(t+h/2) + (h/2) a(t) = 2 v(t+h/2) - v(t).
+   Setup: an atom whose velocity is still the one recorded at the end of the last step (a
+   run break, or read_restart) gets the last step's drift and predicted velocities back, so
+   that the setup forces are the last step's; any other atom (a first run, velocities set
+   between runs) takes its velocity as it is for both.
 ------------------------------------------------------------------------- */
 
 void FixSsdemState::record_end_velocities()
 {
   double **v = atom->v, **omega = atom->omega;
   for (int i = 0; i < atom->nlocal; i++) {
-    std::copy(v[i], v[i] + 3, rate_velocity[i]);
-    std::copy(omega[i], omega[i] + 3, rate_velocity[i] + 3);
+    std::copy(v[i], v[i] + 3, velocities[i] + END);
+    std::copy(omega[i], omega[i] + 3, velocities[i] + END + 3);
   }
 }
 
 void FixSsdemState::setup_pre_force(int)
 {
   if (!predicts()) return;
-  record_end_velocities();
+  double **v = atom->v, **omega = atom->omega;
+  for (int i = 0; i < atom->nlocal; i++) {
+    double *c = velocities[i];
+    const bool continues = std::equal(v[i], v[i] + 3, c + END) &&
+        std::equal(omega[i], omega[i] + 3, c + END + 3);
+    if (!continues) {
+      for (int col : {DRIFT, PREDICTED}) {
+        std::copy(v[i], v[i] + 3, c + col);
+        std::copy(omega[i], omega[i] + 3, c + col + 3);
+      }
+    }
+  }
+  comm_first = DRIFT;
+  comm_count = PREDICTED + 6;
   comm->forward_comm(this);
 }
 
@@ -110,13 +126,18 @@ void FixSsdemState::pre_force(int)
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
   for (int i = 0; i < atom->nlocal; i++) {
-    double *r = rate_velocity[i];
+    double *c = velocities[i];
+    // kept for a later setup only: this step's forces read the drift velocities from atom->v
+    std::copy(v[i], v[i] + 3, c + DRIFT);
+    std::copy(omega[i], omega[i] + 3, c + DRIFT + 3);
     for (int k = 0; k < 3; k++) {
-      r[k] = 2.0 * v[i][k] - r[k];
-      r[k + 3] = 2.0 * omega[i][k] - r[k + 3];
+      c[PREDICTED + k] = 2.0 * v[i][k] - c[END + k];
+      c[PREDICTED + 3 + k] = 2.0 * omega[i][k] - c[END + 3 + k];
     }
   }
-  comm->forward_comm(this);
+  comm_first = PREDICTED;
+  comm_count = 6;
+  comm->forward_comm(this, comm_count);
 }
 
 void FixSsdemState::end_of_step()
@@ -127,23 +148,27 @@ void FixSsdemState::end_of_step()
 int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
   int m = 0;
-  for (int k = 0; k < n; k++)
-    for (int c = 0; c < NRATE; c++) buf[m++] = rate_velocity[list[k]][c];
+  for (int k = 0; k < n; k++) {
+    const double *c = velocities[list[k]] + comm_first;
+    for (int col = 0; col < comm_count; col++) buf[m++] = c[col];
+  }
   return m;
 }
 
 void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; i++)
-    for (int c = 0; c < NRATE; c++) rate_velocity[i][c] = buf[m++];
+  for (int i = first; i < first + n; i++) {
+    double *c = velocities[i] + comm_first;
+    for (int col = 0; col < comm_count; col++) c[col] = buf[m++];
+  }
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixSsdemState::memory_usage()
 {
-  double bytes = static_cast<double>(atom->nmax) * NRATE * sizeof(double);
+  double bytes = static_cast<double>(atom->nmax) * NCOLUMNS * sizeof(double);
   for (int i = 0; i < store.size(); i++) bytes += store.packed_size(i) * sizeof(double);
   return bytes;
 }
@@ -151,45 +176,47 @@ double FixSsdemState::memory_usage()
 void FixSsdemState::grow_arrays(int nmax)
 {
   store.resize(nmax);
-  memory->grow(rate_velocity, nmax, NRATE, "ssdem:rate_velocity");
+  memory->grow(velocities, nmax, NCOLUMNS, "ssdem:velocities");
 }
 
 void FixSsdemState::copy_arrays(int i, int j, int)
 {
   store.copy(i, j);
-  std::copy(rate_velocity[i], rate_velocity[i] + NRATE, rate_velocity[j]);
+  std::copy(velocities[i], velocities[i] + NCOLUMNS, velocities[j]);
 }
 
+// a new atom: no contacts, and no velocity recorded (NaN equals no velocity, so the next
+// setup takes the atom's own)
 void FixSsdemState::set_arrays(int i)
 {
   store.clear(i);
-  double **v = atom->v, **omega = atom->omega;    // a new atom: no acceleration known
-  std::copy(v[i], v[i] + 3, rate_velocity[i]);
-  std::copy(omega[i], omega[i] + 3, rate_velocity[i] + 3);
+  std::fill(velocities[i], velocities[i] + NCOLUMNS, std::numeric_limits<double>::quiet_NaN());
 }
 
 int FixSsdemState::pack_exchange(int i, double *buf)
 {
-  std::copy(rate_velocity[i], rate_velocity[i] + NRATE, buf);
-  return NRATE + store.pack(i, buf + NRATE);
+  std::copy(velocities[i], velocities[i] + NCOLUMNS, buf);
+  return NCOLUMNS + store.pack(i, buf + NCOLUMNS);
 }
 
 int FixSsdemState::unpack_exchange(int nlocal, double *buf)
 {
-  std::copy(buf, buf + NRATE, rate_velocity[nlocal]);
-  return NRATE + store.unpack(nlocal, buf + NRATE);
+  std::copy(buf, buf + NCOLUMNS, velocities[nlocal]);
+  return NCOLUMNS + store.unpack(nlocal, buf + NCOLUMNS);
 }
 
-/* restart: the contact history only (setup records the velocities afresh). The first value of
-   each atom's block is the block's length, as LAMMPS expects. A restart written in the middle
-   of a run takes the slots first (atoms have not moved since the last neighbor build). */
+/* restart: velocities and contact history. The first value of each atom's block is the
+   block's length, as LAMMPS expects. A restart written in the middle of a run takes the
+   slots first (atoms have not moved since the last neighbor build). */
 
 int FixSsdemState::pack_restart(int i, double *buf)
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  buf[0] = store.packed_size(i) + 1;
-  store.pack(i, buf + 1);
-  return store.packed_size(i) + 1;
+  const int size = size_restart(i);
+  buf[0] = size;
+  std::copy(velocities[i], velocities[i] + NCOLUMNS, buf + 1);
+  store.pack(i, buf + 1 + NCOLUMNS);
+  return size;
 }
 
 void FixSsdemState::unpack_restart(int nlocal, int nth)
@@ -197,17 +224,19 @@ void FixSsdemState::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  store.unpack(nlocal, &extra[nlocal][m + 1]);
+  const double *block = &extra[nlocal][m + 1];
+  std::copy(block, block + NCOLUMNS, velocities[nlocal]);
+  store.unpack(nlocal, block + NCOLUMNS);
 }
 
 int FixSsdemState::size_restart(int i)
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  return store.packed_size(i) + 1;
+  return 1 + NCOLUMNS + store.packed_size(i);
 }
 
 int FixSsdemState::maxsize_restart()
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  return store.max_packed_size(atom->nlocal) + 1;
+  return 1 + NCOLUMNS + store.max_packed_size(atom->nlocal);
 }

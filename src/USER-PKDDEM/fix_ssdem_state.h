@@ -1,8 +1,9 @@
 /* pkddem: internal fix holding pair_style ssdem's per-atom state, so that it travels with the
    atoms through neighbor rebuilds, migration between ranks and restart files:
    - the contact history (core/contact_history_store.h);
-   - the velocities at the end of the last step, from which S12's predicted velocities at the
-     force's time are made for the dashpots (v(t+h) ~ 2 v(t+h/2) - v(t)). */
+   - the velocities of the last force evaluation and of the end of the last step, from which
+     S12's predicted velocities at the force's time are made for the dashpots, and with which
+     a new run's setup (after a run break or read_restart) repeats the last step's forces. */
 #ifndef LMP_FIX_SSDEM_STATE_H
 #define LMP_FIX_SSDEM_STATE_H
 
@@ -17,6 +18,10 @@ class PairSSDEM;
 class FixSsdemState : public Fix {
  public:
   static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
+
+  // Columns of `velocities` (v then omega in each): the drift velocities v(t-h/2) the last
+  // force evaluation used, its predictions of v(t), and v(t) as the step ended.
+  enum { DRIFT = 0, PREDICTED = 6, END = 12, NCOLUMNS = 18 };
 
   FixSsdemState(class LAMMPS *, int, char **);
   ~FixSsdemState() override;
@@ -47,15 +52,14 @@ class FixSsdemState : public Fix {
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
   pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
-  // per atom (owned and ghost): v, omega at the end of the last step, then, from pre_force on,
-  // their predictions at the force's time
-  double **rate_velocity;
+  double **velocities;                  // per atom (owned and ghost), NCOLUMNS each
 
  private:
   bool keeps_history() const;
   bool predicts() const;
   void save_history();
   void record_end_velocities();
+  int comm_first, comm_count;    // the columns forward_comm() sends
 };
 
 }    // namespace LAMMPS_NS

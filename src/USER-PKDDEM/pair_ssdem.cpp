@@ -47,19 +47,19 @@ PairSSDEM::PairSSDEM(LAMMPS *lmp) :
   single_extra = NSINGLE;
   svector = new double[NSINGLE];
 
-  // Created now, not at init, so that its pre_exchange runs before any fix defined later
-  // (fix pour, fix evaporate) adds or removes atoms while the neighbor list is still valid.
-  fix_state = dynamic_cast<FixSsdemState *>(modify->get_fix_by_id(STATE_FIX_ID));
-  if (!fix_state)
-    fix_state = dynamic_cast<FixSsdemState *>(
-        modify->add_fix(std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
-  fix_state->pair = this;
+  // A placeholder now, so that the state fix takes this place in the fix list: its
+  // pre_exchange must run before any fix defined later (fix pour, fix evaporate) adds or
+  // removes atoms while the neighbor list is still valid. The fix itself is made at the first
+  // init: after read_restart, which creates this style before it reads the atoms, only a fix
+  // made then receives the per-atom state stored in the restart file.
+  modify->add_fix(std::string(STATE_FIX_ID) + "_PLACEHOLDER all DUMMY");
 }
 
 PairSSDEM::~PairSSDEM()
 {
   delete[] svector;
-  if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
+  for (const std::string &id : {std::string(STATE_FIX_ID), std::string(STATE_FIX_ID) + "_PLACEHOLDER"})
+    if (modify->get_fix_by_id(id)) modify->delete_fix(id);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -178,6 +178,8 @@ void PairSSDEM::init_style()
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR, "Pair style ssdem requires atom style sphere (per-atom radius, mass, "
                "omega and torque)");
+  if (force->pair != this)
+    error->all(FLERR, "Pair style ssdem cannot be a sub-style of pair_style hybrid");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair style ssdem requires ghost atoms to carry velocities: add "
                "'comm_modify vel yes'");
@@ -238,6 +240,13 @@ void PairSSDEM::init_style()
     }
   }
 
+  if (!fix_state) {
+    fix_state = dynamic_cast<FixSsdemState *>(
+        modify->replace_fix(std::string(STATE_FIX_ID) + "_PLACEHOLDER",
+                            std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
+    fix_state->pair = this;
+  }
+
   // Our own newton-off list: each rank computes every contact of its owned atoms, so the
   // contact history is complete on every owner and never needs reverse communication.
   neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
@@ -255,15 +264,20 @@ double PairSSDEM::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-SsdemSphere PairSSDEM::sphere(int i) const
+template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
 {
   SsdemSphere s;
   s.x = Vec3::load(atom->x[i]);
   s.v = Vec3::load(atom->v[i]);
   s.omega = Vec3::load(atom->omega[i]);
-  if (terms_need_prediction()) {
-    s.v_pred = Vec3::load(fix_state->rate_velocity[i]);
-    s.omega_pred = Vec3::load(fix_state->rate_velocity[i] + 3);
+  if constexpr (Rates) {
+    const double *c = fix_state->velocities[i];
+    if (update->setupflag) {    // a run's setup repeats the last step's forces
+      s.v = Vec3::load(c + FixSsdemState::DRIFT);
+      s.omega = Vec3::load(c + FixSsdemState::DRIFT + 3);
+    }
+    s.v_pred = Vec3::load(c + FixSsdemState::PREDICTED);
+    s.omega_pred = Vec3::load(c + FixSsdemState::PREDICTED + 3);
   } else {
     s.v_pred = s.v;
     s.omega_pred = s.omega;
@@ -271,6 +285,11 @@ SsdemSphere PairSSDEM::sphere(int i) const
   s.radius = atom->radius[i];
   s.mass = atom->rmass[i];
   return s;
+}
+
+SsdemSphere PairSSDEM::sphere(int i) const
+{
+  return terms_need_prediction() ? sphere_state<true>(i) : sphere_state<false>(i);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -315,6 +334,7 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     SsdemHistory *islots = kHistory ? &slots[first_slot[ii]] : nullptr;
+    unsigned char *itouch = kHistory ? &touching[first_slot[ii]] : nullptr;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -324,7 +344,10 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = radius[i] + radius[j];
       if (rsq >= radsum * radsum) {
-        if (kHistory && islots[jj].in_contact()) islots[jj] = SsdemHistory();
+        if (kHistory && itouch[jj]) {
+          itouch[jj] = 0;
+          islots[jj] = SsdemHistory();
+        }
         continue;
       }
 
@@ -335,8 +358,11 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
       SsdemHistory scratch;
       SsdemHistory &history = kHistory ? islots[jj] : scratch;
       SsdemContact c;
+      constexpr bool kRates = Damping || Rolling || Twisting;
       pkddem::ssdem_contact<Damping, Friction, Rolling, Twisting>(
-          params_of(type[i], type[j]), sphere(p), sphere(n), history, dt, advance, c);
+          params_of(type[i], type[j]), sphere_state<kRates>(p), sphere_state<kRates>(n), history,
+          dt, advance, c);
+      if (kHistory) itouch[jj] = 1;
 
       const double rmin = std::min(radius[i], radius[j]);
       if (c.overlap > overlap_warn * rmin) overlap_alarm(i, j, c.overlap, rmin);
@@ -406,13 +432,17 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
     slot_of_atom[ilist[ii]] = ii;
   }
   slots.assign(first_slot[inum], SsdemHistory());
+  touching.assign(first_slot[inum], 0);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double *values = store.find(i, tag[j]);
-      if (values) slots[first_slot[ii] + jj] = SsdemHistory::unpack(values);
+      if (values) {
+        slots[first_slot[ii] + jj] = SsdemHistory::unpack(values);
+        touching[first_slot[ii] + jj] = 1;
+      }
     }
   }
   slots_built_at = neighbor->ncalls;
@@ -433,7 +463,7 @@ void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const SsdemHistory &h = slots[first_slot[ii] + jj];
-      if (!h.in_contact()) continue;
+      if (!touching[first_slot[ii] + jj] || !h.in_contact()) continue;
       const int j = jlist[jj] & NEIGHMASK;
       h.pack(values);
       store.add(i, tag[j], values);
@@ -546,5 +576,5 @@ void PairSSDEM::read_restart_settings(FILE *fp)
 double PairSSDEM::memory_usage()
 {
   return Pair::memory_usage() + slots.capacity() * sizeof(SsdemHistory) +
-      (first_slot.capacity() + slot_of_atom.capacity()) * sizeof(int);
+      (first_slot.capacity() + slot_of_atom.capacity()) * sizeof(int) + touching.capacity();
 }

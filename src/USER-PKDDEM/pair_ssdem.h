@@ -47,6 +47,8 @@ class PairSSDEM : public Pair {
   void check_timestep();
   void overlap_alarm(int i, int j, double overlap, double radius) const;
   pkddem::SsdemSphere sphere(int i) const;
+  // Rates: with the predicted velocities the dashpots and rolling/twisting need
+  template <bool Rates> pkddem::SsdemSphere sphere_state(int i) const;
   const pkddem::SsdemHistory *history_of(int i, int j) const;
 
   // settings
@@ -65,6 +67,7 @@ class PairSSDEM : public Pair {
   // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
   FixSsdemState *fix_state;
   std::vector<pkddem::SsdemHistory> slots;
+  std::vector<unsigned char> touching;    // per slot: in contact at the last evaluation
   std::vector<int> first_slot;       // per ilist position, size inum + 1
   std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1
   bigint slots_built_at;    // neighbor->ncalls when the slots were filled

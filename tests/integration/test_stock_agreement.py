@@ -475,8 +475,8 @@ def test_settling_macroscopic():
         # mean packing fraction of 3 beds: difference scatter ~0.85% * sqrt(2/3) = 0.7% (std);
         # 2% is ~3 sigma and a quarter of the mus = 0 shift.
         pkdtest.assert_close(phi[style], phi["ssdem"], 0.02, f"packing fraction {style}/ssdem")
-        # KE peak (t ~ 2.5: the fall, first impacts on the floor): measured 2-3% systematically
-        # higher for ssdem (the models' sliding rules differ by definition); 5%.
+        # KE peak (t ~ 2.5: the fall, first impacts on the floor): measured 0.7-3% higher for
+        # ssdem than for the stock styles (the sliding rules differ by definition); 5%.
         pkdtest.assert_close(peak[style], peak["ssdem"], 0.05, f"KE peak {style}/ssdem")
         # KE decay: the times at which KE falls below 10%, 1%, 0.1% of its peak. 3-bed means
         # scatter ~3% (t_10, t_1) and ~6% (t_0.1): tolerances 6%, 8%, 12%; mus = 0 moves t_1 and

@@ -74,13 +74,15 @@ struct SsdemHistory {
   Vec3 spring;    // tangential spring S, in the tangent plane of `normal`
   Vec3 normal;    // unit normal at the last update
   double age = 0.0;    // time in contact
-  static constexpr int size = 7;    // number of doubles, for packing
+  double sqrt_reduced_mass = 0.0;    // of the pair, kept from the contact's first step
+  static constexpr int size = 8;    // number of doubles, for packing
 
   void pack(double *buf) const
   {
     spring.store(buf);
     normal.store(buf + 3);
     buf[6] = age;
+    buf[7] = sqrt_reduced_mass;
   }
   static SsdemHistory unpack(const double *buf)
   {
@@ -88,6 +90,7 @@ struct SsdemHistory {
     h.spring = Vec3::load(buf);
     h.normal = Vec3::load(buf + 3);
     h.age = buf[6];
+    h.sqrt_reduced_mass = buf[7];
     return h;
   }
   bool in_contact() const { return !is_zero(normal); }
@@ -134,10 +137,16 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
                              : Vec3();
   const double un_pred = dot(u_pred, nhat);
   const Vec3 ut_pred = u_pred - un_pred * nhat;
+  // with the half-step velocities: the drift's own relative motion
+  const Vec3 u_drift = (Damping || Friction) ? surface_velocity(p.v, p.omega, n.v, n.omega)
+                                             : Vec3();
+  const double un_drift = dot(u_drift, nhat);
 
   double sqrt_mu = 0.0;
-  if constexpr (Damping || Rolling || Twisting)
-    sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
+  if constexpr (kRates) {
+    sqrt_mu = history.sqrt_reduced_mass;
+    if (sqrt_mu == 0.0) sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
+  }
 
   // The dashpot force jumps where a contact begins and ends: its impulse over the step must
   // count only the time in contact, or the restitution is off by O(zeta h / tau) (2% at
@@ -147,7 +156,6 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   // one the time until they part (over the next drift, whose velocity is extrapolated).
   double dashpot_weight = 1.0;
   if constexpr (Damping) {
-    const double un_drift = dot(surface_velocity(p.v, p.omega, n.v, n.omega), nhat);
     const double un_next = 2.0 * un_pred - un_drift;
     const double since_met = -un_drift * dt > overlap ? overlap / (-un_drift * dt) : 0.5;
     const double until_parted = un_next * dt > overlap ? overlap / (un_next * dt) : 0.5;
@@ -169,8 +177,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
         const Vec3 twist = (0.5 * dt * dot(p.omega + n.omega, history.normal)) * history.normal;
         spring = rotate_between(rotate_by(spring, twist), history.normal, nhat);
       }
-      const Vec3 u = surface_velocity(p.v, p.omega, n.v, n.omega);
-      spring += dt * (u - dot(u, nhat) * nhat);
+      spring += dt * (u_drift - un_drift * nhat);
     }
     ft = c.kt * spring;
     if constexpr (Damping) ft += (dashpot_weight * c.ct_factor * sqrt_mu) * ut_pred;
@@ -197,6 +204,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   if (update_history) {
     history.normal = nhat;
     history.age += dt;
+    history.sqrt_reduced_mass = sqrt_mu;
   }
 
   if constexpr (Rolling || Twisting) {

@@ -1,0 +1,269 @@
+"""pair_style ssdem: malformed input fails cleanly.
+
+Each case is a small deck with one mistake. It must end with a non-zero return code, within a
+timeout (no hang), not by a signal (no segfault or abort: a negative return code from
+subprocess, or 128+signal from the shell/MPI launcher), and print a LAMMPS "ERROR" line that
+names the offending keyword or value (an expected substring, case-insensitive).
+Then the timestep check: h > tau/5 fails, tau/20 < h <= tau/5 warns, `check no` silences both.
+"""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import pkdtest  # noqa: E402
+
+# two equal spheres (diameter 1, density 1: m = pi/6), kn = 1e4, en = 1:
+# tau = pi sqrt(mu / kn) with mu = m/2
+MASS = math.pi / 6.0
+TAU = math.pi * math.sqrt(MASS / 2.0 / 1.0e4)    # 0.0161
+
+BASE = {
+    "atom_style": "atom_style sphere",
+    "comm": "comm_modify vel yes",
+    "atoms": ("create_atoms 1 single 0 0 0\ncreate_atoms 2 single 0.99 0 0\n"
+              "set type * diameter 1.0\nset type * density 1.0"),
+    "dt": "timestep 1e-4",
+    "pair_style": "pair_style ssdem",
+    "pair_coeff": "pair_coeff * * kn 1e4",
+    "fix": "fix 1 all nve/sphere",
+    "run": "run 10",
+}
+
+TEMPLATE = """\
+units lj
+{atom_style}
+{comm}
+boundary f f f
+region box block -3 3 -3 3 -3 3
+create_box 2 box
+{atoms}
+{dt}
+{pair_style}
+{pair_coeff}
+{fix}
+{run}
+"""
+
+GOOD_MAT = """\
+# test materials
+units cgs
+glass kn 1e4 kt 2857 en 0.9 et 0.9 mus 0.5
+"""
+
+MATERIAL_FILES = {
+    "good.mat": GOOD_MAT,
+    "badkey.mat": "units cgs\nglass kn 1e4 flavour 3\n",
+    "badnum.mat": "units cgs\nglass kn 1e4 en abc\n",
+    "badrange.mat": "units cgs\nglass kn 1e4 en 1.5\n",
+    "nounits.mat": "glass kn 1e4 en 0.5\n",
+    "badunits.mat": "units furlongs\nglass kn 1e4\n",
+    "oddtokens.mat": "units cgs\nglass kn 1e4 en\n",
+    "twice.mat": "units cgs\nglass kn 1e4\nglass kn 2e4\n",
+    "nokn.mat": "units cgs\nglass en 0.5\n",
+}
+
+
+def deck(**changes):
+    parts = dict(BASE)
+    parts.update(changes)
+    return TEMPLATE.format(**parts)
+
+
+def coeff(text):
+    return {"pair_coeff": text}
+
+
+def style(text):
+    return {"pair_style": text}
+
+
+# (name, deck changes, substring the ERROR line must contain)
+CASES = [
+    # pair_style keywords
+    ("style_unknown_keyword", style("pair_style ssdem foo 1"), "foo"),
+    ("style_missing_value", style("pair_style ssdem overlap/warn"), "overlap/warn"),
+    ("style_non_numeric", style("pair_style ssdem overlap/warn abc"), "abc"),
+    ("style_negative_warn", style("pair_style ssdem overlap/warn -0.1"), "overlap/warn"),
+    ("style_error_above_1", style("pair_style ssdem overlap/error 2"), "overlap/error"),
+    ("style_warn_above_error", style("pair_style ssdem overlap/warn 0.6 overlap/error 0.5"),
+     "overlap/warn"),
+    ("style_check_not_logical", style("pair_style ssdem check maybe"), "maybe"),
+    # pair_coeff keywords and values
+    ("coeff_no_kn", coeff("pair_coeff * * en 0.5"), "kn"),
+    ("coeff_nothing", coeff("pair_coeff * *"), "pair_coeff"),
+    ("coeff_kn_missing_value", coeff("pair_coeff * * kn"), "kn"),
+    ("coeff_kn_negative", coeff("pair_coeff * * kn -5"), "kn"),
+    ("coeff_kn_zero", coeff("pair_coeff * * kn 0"), "kn"),
+    ("coeff_kn_non_numeric", coeff("pair_coeff * * kn abc"), "abc"),
+    ("coeff_kt_negative", coeff("pair_coeff * * kn 1e4 kt -1"), "kt"),
+    ("coeff_en_zero", coeff("pair_coeff * * kn 1e4 en 0"), "en"),
+    ("coeff_en_above_1", coeff("pair_coeff * * kn 1e4 en 1.5"), "en"),
+    ("coeff_et_negative", coeff("pair_coeff * * kn 1e4 et -0.2"), "et"),
+    ("coeff_et_above_1", coeff("pair_coeff * * kn 1e4 et 1.0001"), "et"),
+    ("coeff_mus_negative", coeff("pair_coeff * * kn 1e4 mus -1"), "mus"),
+    ("coeff_mur_negative", coeff("pair_coeff * * kn 1e4 mur -0.1"), "mur"),
+    ("coeff_mut_non_numeric", coeff("pair_coeff * * kn 1e4 mut xyz"), "xyz"),
+    ("coeff_en_nan", coeff("pair_coeff * * kn 1e4 en nan"), "nan"),
+    ("coeff_unknown_keyword", coeff("pair_coeff * * kn 1e4 bogus 3"), "bogus"),
+    ("coeff_type_out_of_range", coeff("pair_coeff 1 3 kn 1e4"), "3"),
+    ("coeff_type_non_numeric", coeff("pair_coeff a 1 kn 1e4"), "a"),
+    # missing coefficients: type 2 never given (no 2 2 to mix from)
+    # (LAMMPS's own Pair::init catches this first; its message lists the pairs on the lines
+    # after the ERROR line, so the whole message is searched: see error_text)
+    ("coeff_missing_pair", coeff("pair_coeff 1 1 kn 1e4"), "2: is not set"),
+    # material files
+    ("material_missing_name", coeff("pair_coeff * * material good.mat"), "material"),
+    ("material_no_file", coeff("pair_coeff * * material nosuchfile.mat glass"),
+     "nosuchfile.mat"),
+    ("material_unreadable", coeff("pair_coeff * * material matdir glass"), "matdir"),
+    ("material_unknown_name", coeff("pair_coeff * * material good.mat basalt"), "basalt"),
+    ("material_bad_keyword", coeff("pair_coeff * * material badkey.mat glass"), "flavour"),
+    ("material_bad_number", coeff("pair_coeff * * material badnum.mat glass"), "abc"),
+    ("material_en_out_of_range", coeff("pair_coeff * * material badrange.mat glass"), "en"),
+    ("material_no_units", coeff("pair_coeff * * material nounits.mat glass"), "units"),
+    ("material_bad_units", coeff("pair_coeff * * material badunits.mat glass"), "units"),
+    ("material_odd_tokens", coeff("pair_coeff * * material oddtokens.mat glass"),
+     "oddtokens.mat:2"),
+    ("material_defined_twice", coeff("pair_coeff * * material twice.mat glass"), "twice"),
+    ("material_no_kn", coeff("pair_coeff * * material nokn.mat glass"), "kn"),
+    ("material_units_mismatch", {"pair_coeff": "pair_coeff * * material good.mat glass"},
+     "units"),   # lj units deck, cgs file: no conversion exists
+    # the atoms and the run
+    ("wrong_atom_style", {"atom_style": "atom_style atomic",
+                          "atoms": "create_atoms 1 single 0 0 0\ncreate_atoms 2 single 0.99 0 0"
+                                   "\nmass * 1.0",
+                          "fix": "fix 1 all nve"}, "sphere"),
+    ("no_comm_vel", {"comm": ""}, "comm_modify vel yes"),
+    ("timestep_above_tau_over_5", {"dt": f"timestep {TAU / 4:.6g}"}, "timestep"),
+    ("overlap_beyond_error", {"atoms": "create_atoms 1 single 0 0 0\n"
+                                       "create_atoms 2 single 0.6 0 0\n"
+                                       "set type * diameter 1.0\nset type * density 1.0"},
+     "overlap/error"),
+    ("overlap_beyond_custom_error",
+     {"pair_style": "pair_style ssdem overlap/warn 0.005 overlap/error 0.01"},
+     "overlap/error"),
+]
+
+
+# the same on 2 ranks: an error raised on one rank only (error->one) must still end the job
+MPI_CASES = [
+    ("mpi_overlap_beyond_error", {"atoms": "create_atoms 1 single -0.3 0 0\n"
+                                           "create_atoms 2 single 0.3 0 0\n"
+                                           "set type * diameter 1.0\nset type * density 1.0"},
+     "overlap/error"),
+    ("mpi_coeff_en_above_1", coeff("pair_coeff * * kn 1e4 en 1.5"), "en"),
+    ("mpi_no_comm_vel", {"comm": ""}, "comm_modify vel yes"),
+]
+
+
+def prepare_material_files(workdir):
+    for name, text in MATERIAL_FILES.items():
+        (workdir / name).write_text(text)
+    (workdir / "matdir").mkdir(exist_ok=True)
+
+
+def run_case(name, text, timeout=60, nprocs=1):
+    workdir = pkdtest.WORK / "bad_input" / name
+    workdir.mkdir(parents=True, exist_ok=True)
+    prepare_material_files(workdir)
+    try:
+        return pkdtest.run(text, f"bad_input/{name}", nprocs=nprocs, timeout=timeout,
+                           check=False), None
+    except subprocess.TimeoutExpired:
+        return None, f"hung (no exit within {timeout} s)"
+
+
+def error_text(r):
+    """The first ERROR message with its continuation lines (LAMMPS ends a message with the
+    source location '(src/...)'), or None."""
+    lines = r.output.splitlines()
+    for k, line in enumerate(lines):
+        if "ERROR" in line:
+            out = [line.strip()]
+            for more in lines[k + 1:k + 8]:
+                if "(src/" in out[-1]:
+                    break
+                out.append(more.strip())
+            return " ".join(out)
+    return None
+
+
+def crashed(rc):
+    # killed by a signal: negative under subprocess; 128 + signal when a launcher relays it
+    return rc < 0 or rc in (128 + 6, 128 + 9, 128 + 11, 128 + 7, 128 + 8)
+
+
+def test_malformed_inputs_fail_with_message():
+    assert len(CASES) >= 20
+    problems = []
+    for nprocs, name, changes, expected in ([(1,) + c for c in CASES] +
+                                            [(2,) + c for c in MPI_CASES]):
+        r, hang = run_case(name, deck(**changes), nprocs=nprocs)
+        if hang:
+            problems.append(f"{name}: {hang}")
+            continue
+        msg = error_text(r)
+        if r.returncode == 0:
+            problems.append(f"{name}: accepted (returncode 0); expected an ERROR naming "
+                            f"'{expected}'")
+        elif crashed(r.returncode):
+            problems.append(f"{name}: crashed (returncode {r.returncode})\n"
+                            f"{r.output[-1500:]}")
+        elif msg is None:
+            problems.append(f"{name}: returncode {r.returncode} but no ERROR line\n"
+                            f"{r.output[-1500:]}")
+        elif expected.lower() not in msg.lower():
+            problems.append(f"{name}: ERROR line does not name '{expected}': {msg}")
+    if problems:
+        raise AssertionError(f"{len(problems)} of {len(CASES) + len(MPI_CASES)} cases:\n" +
+                             "\n".join(problems))
+    return (f"{len(CASES)} malformed decks on 1 rank and {len(MPI_CASES)} on 2 ranks each "
+            f"failed with a message")
+
+
+def ssdem_warnings(r):
+    return [l for l in r.output.splitlines() if "WARNING" in l and "ssdem" in l]
+
+
+def test_timestep_check():
+    # tau/20 < h <= tau/5: runs, with one ssdem warning that names tau/20 and a safe value
+    r, hang = run_case("ts_warn", deck(dt=f"timestep {TAU / 10:.6g}"))
+    assert not hang, hang
+    assert r.returncode == 0, f"h = tau/10 failed: {r.error_message()}"
+    warns = [w for w in ssdem_warnings(r) if "tau/20" in w]
+    assert warns, "h = tau/10 ran without the tau/20 warning"
+    assert "tau/50" in warns[0], f"warning does not say what is safe: {warns[0]}"
+    # h <= tau/20: no timestep warning
+    r, hang = run_case("ts_ok", deck(dt=f"timestep {TAU / 50:.6g}"))
+    assert not hang and r.returncode == 0, r.error_message() if r else hang
+    assert not [w for w in ssdem_warnings(r) if "timestep" in w], ssdem_warnings(r)
+    # check no: the warning and the error are both silenced
+    for label, dt in (("ts_warn_check_no", TAU / 10), ("ts_error_check_no", TAU / 4)):
+        r, hang = run_case(label, deck(dt=f"timestep {dt:.6g}",
+                                       pair_style="pair_style ssdem check no"))
+        assert not hang, hang
+        assert r.returncode == 0, f"{label}: failed with check no: {r.error_message()}"
+        assert not [w for w in ssdem_warnings(r) if "timestep" in w], \
+            f"{label}: check no still warned: {ssdem_warnings(r)}"
+    # the error says what would be safe (tau/50)
+    r, hang = run_case("ts_error_msg", deck(dt=f"timestep {TAU / 4:.6g}"))
+    assert not hang and r.returncode != 0
+    assert "tau/50" in (r.error_message() or ""), r.error_message()
+    return f"tau = {TAU:.4g}: error above tau/5, warning above tau/20, check no silences"
+
+
+def test_good_material_file_works():
+    # control for the material cases: the same deck with a valid file (in cgs units) runs
+    r, hang = run_case("material_good", deck(
+        pair_coeff="pair_coeff * * material good.mat glass").replace("units lj", "units cgs"))
+    assert not hang, hang
+    assert r.returncode == 0, f"valid material file rejected: {r.error_message()}"
+    return "valid material file accepted"
+
+
+if __name__ == "__main__":
+    pkdtest.main([test_malformed_inputs_fail_with_message, test_timestep_check,
+                  test_good_material_file_works])
