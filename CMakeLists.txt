@@ -53,3 +53,8 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# Benchmarks (bench/): built, never run as tests.
+add_executable(pkddem_kernel_cost bench/kernel_cost.cpp)
+target_link_libraries(pkddem_kernel_cost PRIVATE pkddem_core)
+set_target_properties(pkddem_kernel_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY bench)

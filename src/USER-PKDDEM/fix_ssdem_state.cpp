@@ -17,16 +17,16 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), velocities(nullptr),
-    comm_first(0), comm_count(0)
+    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), drift(nullptr),
+    predicted(nullptr), end_step(nullptr), comm_drift(false)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
   restart_peratom = 1;
   create_attribute = 1;
   maxexchange_dynamic = 1;
-  maxexchange = NCOLUMNS + 1;
-  comm_forward = PREDICTED + 6;    // at most the drift and predicted columns
+  maxexchange = 3 * NV + 1;
+  comm_forward = 2 * NV;    // at most drift and predicted
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
   atom->add_callback(Atom::GROW);
@@ -37,7 +37,9 @@ FixSsdemState::~FixSsdemState()
 {
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
-  memory->destroy(velocities);
+  memory->destroy(drift);
+  memory->destroy(predicted);
+  memory->destroy(end_step);
 }
 
 int FixSsdemState::setmask()
@@ -64,7 +66,7 @@ void FixSsdemState::save_history()
 {
   if (!keeps_history()) return;
   pair->save_history(store);
-  maxexchange = NCOLUMNS + store.max_packed_size(atom->nlocal);
+  maxexchange = 3 * NV + store.max_packed_size(atom->nlocal);
 }
 
 // before atoms migrate, the list's slots are copied to the atoms that travel
@@ -87,13 +89,16 @@ void FixSsdemState::post_run() { save_history(); }
    between runs) takes its velocity as it is for both.
 ------------------------------------------------------------------------- */
 
+void FixSsdemState::copy_velocity(const double *v, const double *omega, double *to)
+{
+  std::copy(v, v + 3, to);
+  std::copy(omega, omega + 3, to + 3);
+}
+
 void FixSsdemState::record_end_velocities()
 {
   double **v = atom->v, **omega = atom->omega;
-  for (int i = 0; i < atom->nlocal; i++) {
-    std::copy(v[i], v[i] + 3, velocities[i] + END);
-    std::copy(omega[i], omega[i] + 3, velocities[i] + END + 3);
-  }
+  for (int i = 0; i < atom->nlocal; i++) copy_velocity(v[i], omega[i], end_step[i]);
 }
 
 void FixSsdemState::setup_pre_force(int)
@@ -101,19 +106,15 @@ void FixSsdemState::setup_pre_force(int)
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
   for (int i = 0; i < atom->nlocal; i++) {
-    double *c = velocities[i];
-    const bool continues = std::equal(v[i], v[i] + 3, c + END) &&
-        std::equal(omega[i], omega[i] + 3, c + END + 3);
+    const bool continues = std::equal(v[i], v[i] + 3, end_step[i]) &&
+        std::equal(omega[i], omega[i] + 3, end_step[i] + 3);
     if (!continues) {
-      for (int col : {DRIFT, PREDICTED}) {
-        std::copy(v[i], v[i] + 3, c + col);
-        std::copy(omega[i], omega[i] + 3, c + col + 3);
-      }
+      copy_velocity(v[i], omega[i], drift[i]);
+      copy_velocity(v[i], omega[i], predicted[i]);
     }
   }
-  comm_first = DRIFT;
-  comm_count = PREDICTED + 6;
-  comm->forward_comm(this);
+  comm_drift = true;
+  comm->forward_comm(this, 2 * NV);
 }
 
 void FixSsdemState::setup(int)
@@ -126,18 +127,15 @@ void FixSsdemState::pre_force(int)
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
   for (int i = 0; i < atom->nlocal; i++) {
-    double *c = velocities[i];
     // kept for a later setup only: this step's forces read the drift velocities from atom->v
-    std::copy(v[i], v[i] + 3, c + DRIFT);
-    std::copy(omega[i], omega[i] + 3, c + DRIFT + 3);
+    copy_velocity(v[i], omega[i], drift[i]);
     for (int k = 0; k < 3; k++) {
-      c[PREDICTED + k] = 2.0 * v[i][k] - c[END + k];
-      c[PREDICTED + 3 + k] = 2.0 * omega[i][k] - c[END + 3 + k];
+      predicted[i][k] = 2.0 * v[i][k] - end_step[i][k];
+      predicted[i][3 + k] = 2.0 * omega[i][k] - end_step[i][3 + k];
     }
   }
-  comm_first = PREDICTED;
-  comm_count = 6;
-  comm->forward_comm(this, comm_count);
+  comm_drift = false;
+  comm->forward_comm(this, NV);
 }
 
 void FixSsdemState::end_of_step()
@@ -147,20 +145,25 @@ void FixSsdemState::end_of_step()
 
 int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  int m = 0;
+  double *b = buf;
   for (int k = 0; k < n; k++) {
-    const double *c = velocities[list[k]] + comm_first;
-    for (int col = 0; col < comm_count; col++) buf[m++] = c[col];
+    const int i = list[k];
+    if (comm_drift) b = std::copy(drift[i], drift[i] + NV, b);
+    b = std::copy(predicted[i], predicted[i] + NV, b);
   }
-  return m;
+  return static_cast<int>(b - buf);
 }
 
 void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
 {
-  int m = 0;
+  const double *b = buf;
   for (int i = first; i < first + n; i++) {
-    double *c = velocities[i] + comm_first;
-    for (int col = 0; col < comm_count; col++) c[col] = buf[m++];
+    if (comm_drift) {
+      std::copy(b, b + NV, drift[i]);
+      b += NV;
+    }
+    std::copy(b, b + NV, predicted[i]);
+    b += NV;
   }
 }
 
@@ -168,7 +171,7 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
 
 double FixSsdemState::memory_usage()
 {
-  double bytes = static_cast<double>(atom->nmax) * NCOLUMNS * sizeof(double);
+  double bytes = static_cast<double>(atom->nmax) * 3 * NV * sizeof(double);
   for (int i = 0; i < store.size(); i++) bytes += store.packed_size(i) * sizeof(double);
   return bytes;
 }
@@ -176,13 +179,15 @@ double FixSsdemState::memory_usage()
 void FixSsdemState::grow_arrays(int nmax)
 {
   store.resize(nmax);
-  memory->grow(velocities, nmax, NCOLUMNS, "ssdem:velocities");
+  memory->grow(drift, nmax, NV, "ssdem:drift");
+  memory->grow(predicted, nmax, NV, "ssdem:predicted");
+  memory->grow(end_step, nmax, NV, "ssdem:end_step");
 }
 
 void FixSsdemState::copy_arrays(int i, int j, int)
 {
   store.copy(i, j);
-  std::copy(velocities[i], velocities[i] + NCOLUMNS, velocities[j]);
+  for (double **a : {drift, predicted, end_step}) std::copy(a[i], a[i] + NV, a[j]);
 }
 
 // a new atom: no contacts, and no velocity recorded (NaN equals no velocity, so the next
@@ -190,19 +195,35 @@ void FixSsdemState::copy_arrays(int i, int j, int)
 void FixSsdemState::set_arrays(int i)
 {
   store.clear(i);
-  std::fill(velocities[i], velocities[i] + NCOLUMNS, std::numeric_limits<double>::quiet_NaN());
+  for (double **a : {drift, predicted, end_step})
+    std::fill(a[i], a[i] + NV, std::numeric_limits<double>::quiet_NaN());
+}
+
+int FixSsdemState::pack_velocities(int i, double *buf) const
+{
+  for (double **a : {drift, predicted, end_step}) buf = std::copy(a[i], a[i] + NV, buf);
+  return 3 * NV;
+}
+
+int FixSsdemState::unpack_velocities(int i, const double *buf)
+{
+  for (double **a : {drift, predicted, end_step}) {
+    std::copy(buf, buf + NV, a[i]);
+    buf += NV;
+  }
+  return 3 * NV;
 }
 
 int FixSsdemState::pack_exchange(int i, double *buf)
 {
-  std::copy(velocities[i], velocities[i] + NCOLUMNS, buf);
-  return NCOLUMNS + store.pack(i, buf + NCOLUMNS);
+  const int m = pack_velocities(i, buf);
+  return m + store.pack(i, buf + m);
 }
 
 int FixSsdemState::unpack_exchange(int nlocal, double *buf)
 {
-  std::copy(buf, buf + NCOLUMNS, velocities[nlocal]);
-  return NCOLUMNS + store.unpack(nlocal, buf + NCOLUMNS);
+  const int m = unpack_velocities(nlocal, buf);
+  return m + store.unpack(nlocal, buf + m);
 }
 
 /* restart: velocities and contact history. The first value of each atom's block is the
@@ -214,8 +235,8 @@ int FixSsdemState::pack_restart(int i, double *buf)
   if (keeps_history() && pair->history_is_newer()) save_history();
   const int size = size_restart(i);
   buf[0] = size;
-  std::copy(velocities[i], velocities[i] + NCOLUMNS, buf + 1);
-  store.pack(i, buf + 1 + NCOLUMNS);
+  const int m = pack_velocities(i, buf + 1);
+  store.pack(i, buf + 1 + m);
   return size;
 }
 
@@ -225,18 +246,17 @@ void FixSsdemState::unpack_restart(int nlocal, int nth)
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
   const double *block = &extra[nlocal][m + 1];
-  std::copy(block, block + NCOLUMNS, velocities[nlocal]);
-  store.unpack(nlocal, block + NCOLUMNS);
+  store.unpack(nlocal, block + unpack_velocities(nlocal, block));
 }
 
 int FixSsdemState::size_restart(int i)
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  return 1 + NCOLUMNS + store.packed_size(i);
+  return 1 + 3 * NV + store.packed_size(i);
 }
 
 int FixSsdemState::maxsize_restart()
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  return 1 + NCOLUMNS + store.max_packed_size(atom->nlocal);
+  return 1 + 3 * NV + store.max_packed_size(atom->nlocal);
 }

@@ -19,9 +19,11 @@ class FixSsdemState : public Fix {
  public:
   static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
 
-  // Columns of `velocities` (v then omega in each): the drift velocities v(t-h/2) the last
-  // force evaluation used, its predictions of v(t), and v(t) as the step ended.
-  enum { DRIFT = 0, PREDICTED = 6, END = 12, NCOLUMNS = 18 };
+  // Per-atom velocity records (v then omega, 6 values each), for owned and ghost atoms:
+  // `drift`, the drift velocities v(t-h/2) the last force evaluation used; `predicted`, its
+  // predictions of v(t); `end_step`, v(t) as the step ended. Separate arrays, so that the
+  // contact loop, which reads only `predicted`, streams through 48 bytes per atom.
+  static constexpr int NV = 6;
 
   FixSsdemState(class LAMMPS *, int, char **);
   ~FixSsdemState() override;
@@ -52,14 +54,17 @@ class FixSsdemState : public Fix {
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
   pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
-  double **velocities;                  // per atom (owned and ghost), NCOLUMNS each
+  double **drift, **predicted, **end_step;
 
  private:
   bool keeps_history() const;
   bool predicts() const;
   void save_history();
   void record_end_velocities();
-  int comm_first, comm_count;    // the columns forward_comm() sends
+  int pack_velocities(int, double *) const;
+  int unpack_velocities(int, const double *);
+  bool comm_drift;    // forward_comm() sends drift and predicted, else predicted only
+  static void copy_velocity(const double *v, const double *omega, double *to);
 };
 
 }    // namespace LAMMPS_NS

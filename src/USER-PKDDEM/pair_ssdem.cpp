@@ -271,13 +271,12 @@ template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
   s.v = Vec3::load(atom->v[i]);
   s.omega = Vec3::load(atom->omega[i]);
   if constexpr (Rates) {
-    const double *c = fix_state->velocities[i];
     if (update->setupflag) {    // a run's setup repeats the last step's forces
-      s.v = Vec3::load(c + FixSsdemState::DRIFT);
-      s.omega = Vec3::load(c + FixSsdemState::DRIFT + 3);
+      s.v = Vec3::load(fix_state->drift[i]);
+      s.omega = Vec3::load(fix_state->drift[i] + 3);
     }
-    s.v_pred = Vec3::load(c + FixSsdemState::PREDICTED);
-    s.omega_pred = Vec3::load(c + FixSsdemState::PREDICTED + 3);
+    s.v_pred = Vec3::load(fix_state->predicted[i]);
+    s.omega_pred = Vec3::load(fix_state->predicted[i] + 3);
   } else {
     s.v_pred = s.v;
     s.omega_pred = s.omega;

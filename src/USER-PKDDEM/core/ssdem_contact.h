@@ -128,9 +128,10 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   const double lp = 0.5 * (p.radius * p.radius - n.radius * n.radius + rsq) * rinv;
   const double ln = r - lp;
 
-  // velocity of n's surface relative to p's at the contact point
+  // velocity of n's surface relative to p's at the contact point:
+  // v_n - v_p + l_n (n x w_n) + l_p (n x w_p)
   auto surface_velocity = [&](const Vec3 &vp, const Vec3 &wp, const Vec3 &vn, const Vec3 &wn) {
-    return (vn - vp) + ln * cross(nhat, wn) + lp * cross(nhat, wp);
+    return (vn - vp) + cross(nhat, ln * wn + lp * wp);
   };
   constexpr bool kRates = Damping || Rolling || Twisting;
   const Vec3 u_pred = kRates ? surface_velocity(p.v_pred, p.omega_pred, n.v_pred, n.omega_pred)

@@ -35,21 +35,23 @@ inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
 inline bool is_zero(const Vec3 &a) { return a.x == 0.0 && a.y == 0.0 && a.z == 0.0; }
 
 // The rotation that takes unit vector `from` to unit vector `to` about their common normal,
-// applied to v (Rodrigues' formula without trigonometry; undefined only for from == -to).
+// applied to v: v - ((from + to).v / (1 + cos)) (from + to) + 2 (from.v) to.
+// Exact, without trigonometry; undefined only for from == -to.
 inline Vec3 rotate_between(const Vec3 &v, const Vec3 &from, const Vec3 &to)
 {
-  const Vec3 axis = cross(from, to);    // |axis| = sin(angle)
-  const double c = dot(from, to);       // cos(angle)
-  return c * v + cross(axis, v) + (dot(axis, v) / (1.0 + c)) * axis;
+  const Vec3 sum = from + to;
+  const double c = dot(from, to);
+  return v - (dot(sum, v) / (1.0 + c)) * sum + (2.0 * dot(from, v)) * to;
 }
 
-// Rotation of v by the rotation vector phi (angle |phi| about phi / |phi|), in Cayley form:
-// exactly orthogonal, and within |phi|^3 / 12 of the exact angle, with no trigonometry.
+// Rotation of v by the rotation vector phi (angle |phi| about phi / |phi|), in Cayley form
+// v + 2/(1 + b^2) (b x v + b (b.v) - b^2 v) with b = phi/2: exactly orthogonal, and within
+// |phi|^3 / 12 of the exact angle, with no trigonometry.
 inline Vec3 rotate_by(const Vec3 &v, const Vec3 &phi)
 {
   const Vec3 b = 0.5 * phi;
-  const Vec3 bxv = cross(b, v);
-  return v + (2.0 / (1.0 + norm2(b))) * (bxv + cross(b, bxv));
+  const double b2 = norm2(b);
+  return v + (2.0 / (1.0 + b2)) * (cross(b, v) + dot(b, v) * b - b2 * v);
 }
 
 }    // namespace pkddem

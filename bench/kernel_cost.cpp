@@ -1,0 +1,92 @@
+// pkddem bench: the cost of each term of the ssdem contact law, kernel alone (no LAMMPS):
+// nanoseconds per contact for each compiled variant, on contacts shaped like a dense bed's.
+// Build: part of the project (target pkddem_kernel_cost); run: build/bench/pkddem_kernel_cost
+#include "core/ssdem_contact.h"
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+using namespace pkddem;
+
+namespace {
+
+struct Contacts {
+  std::vector<SsdemSphere> p, n;
+  std::vector<SsdemHistory> history;
+};
+
+Contacts make_contacts(int count)
+{
+  std::mt19937 rng(20120363);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Contacts c;
+  c.p.resize(count);
+  c.n.resize(count);
+  c.history.resize(count);
+  for (int k = 0; k < count; k++) {
+    // 1 mm glass beads overlapping by about 1% of their radius, moving slowly and spinning
+    c.p[k].x = {0, 0, 0};
+    c.n[k].x = {0.00099 + 1e-6 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng)};
+    for (SsdemSphere *s : {&c.p[k], &c.n[k]}) {
+      s->v = {1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng)};
+      s->omega = {u(rng), u(rng), u(rng)};
+      s->v_pred = s->v;
+      s->omega_pred = s->omega;
+      s->radius = 0.0005;
+      s->mass = 1.3e-6;
+    }
+  }
+  return c;
+}
+
+template <bool D, bool F, bool R, bool T> double ns_per_contact(const SsdemParams &prm)
+{
+  // few enough contacts to stay in cache: this measures arithmetic, not memory
+  Contacts c = make_contacts(2000);
+  const int reps = 2000;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int rep = 0; rep < reps; rep++) {
+    for (std::size_t k = 0; k < c.p.size(); k++) {
+      SsdemContact out;
+      if (ssdem_contact<D, F, R, T>(prm, c.p[k], c.n[k], c.history[k], 5e-6, true, out))
+        checksum += out.force.x + out.torque_p.y;
+    }
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() -
+                                                             start).count();
+  if (checksum == 1.2345) std::puts("");    // keeps the work observable
+  return ns / (double(reps) * c.p.size());
+}
+
+}    // namespace
+
+int main()
+{
+  SsdemMaterial m;
+  m.kn = 100;
+  m.kt = 2.0 / 7.0 * m.kn;
+  m.en = m.et = 0.8;
+  m.mus = 0.5;
+  m.mur = m.mut = 0.05;
+  const SsdemParams prm(m);
+  std::printf("ssdem kernel alone, ns per contact (best of 3)\n");
+  auto best = [](auto f) {
+    double b = 1e30;
+    for (int k = 0; k < 3; k++) b = std::min(b, f());
+    return b;
+  };
+  const double base = best([&] { return ns_per_contact<false, false, false, false>(prm); });
+  std::printf("  normal spring only                 %6.1f\n", base);
+  auto row = [&](const char *name, double ns) {
+    std::printf("  %-34s %6.1f  (+%.1f)\n", name, ns, ns - base);
+  };
+  row("+ dashpots (en, et < 1)", best([&] { return ns_per_contact<true, false, false, false>(prm); }));
+  row("+ tangential spring, friction", best([&] { return ns_per_contact<false, true, false, false>(prm); }));
+  row("+ both", best([&] { return ns_per_contact<true, true, false, false>(prm); }));
+  row("+ both, rolling", best([&] { return ns_per_contact<true, true, true, false>(prm); }));
+  row("+ both, rolling, twisting", best([&] { return ns_per_contact<true, true, true, true>(prm); }));
+  return 0;
+}
