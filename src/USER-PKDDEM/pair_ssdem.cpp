@@ -334,14 +334,19 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
     const int jnum = numneigh[i];
     SsdemHistory *islots = kHistory ? &slots[first_slot[ii]] : nullptr;
     unsigned char *itouch = kHistory ? &touching[first_slot[ii]] : nullptr;
+    // i's values in locals: the stores to f[j] below could alias them for all the compiler knows
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], radi = radius[i];
+    const tagint tagi = tag[i];
+    const int itype = type[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = radius[i] + radius[j];
+      const double radsum = radi + radius[j];
       if (rsq >= radsum * radsum) {
         if (kHistory && itouch[jj]) {
           itouch[jj] = 0;
@@ -351,30 +356,32 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
       }
 
       // the lower ID is "p": the same arithmetic on every rank that holds the pair
-      const bool i_is_p = tag[i] < tag[j];
+      const bool i_is_p = tagi < tag[j];
       const int p = i_is_p ? i : j;
       const int n = i_is_p ? j : i;
-      SsdemHistory scratch;
+      SsdemHistory scratch;    // unused, and so not even built, where history is kept
       SsdemHistory &history = kHistory ? islots[jj] : scratch;
       SsdemContact c;
       constexpr bool kRates = Damping || Rolling || Twisting;
-      pkddem::ssdem_contact<Damping, Friction, Rolling, Twisting>(
-          params_of(type[i], type[j]), sphere_state<kRates>(p), sphere_state<kRates>(n), history,
-          dt, advance, c);
+      if (!pkddem::ssdem_contact<Damping, Friction, Rolling, Twisting>(
+              params_of(itype, type[j]), sphere_state<kRates>(p), sphere_state<kRates>(n),
+              history, dt, advance, c))
+        continue;    // (only by round-off: the test above said they overlap)
       if (kHistory) itouch[jj] = 1;
 
-      const double rmin = std::min(radius[i], radius[j]);
+      const double rmin = std::min(radi, radius[j]);
       if (c.overlap > overlap_warn * rmin) overlap_alarm(i, j, c.overlap, rmin);
 
+      // values, not references into c: lets the results stay in registers
       const Vec3 fi = i_is_p ? c.force : -c.force;
-      const Vec3 &ti = i_is_p ? c.torque_p : c.torque_n;
-      const Vec3 &tj = i_is_p ? c.torque_n : c.torque_p;
-      f[i][0] += fi.x;
-      f[i][1] += fi.y;
-      f[i][2] += fi.z;
-      torque[i][0] += ti.x;
-      torque[i][1] += ti.y;
-      torque[i][2] += ti.z;
+      const Vec3 ti = i_is_p ? c.torque_p : c.torque_n;
+      const Vec3 tj = i_is_p ? c.torque_n : c.torque_p;
+      fxi += fi.x;
+      fyi += fi.y;
+      fzi += fi.z;
+      txi += ti.x;
+      tyi += ti.y;
+      tzi += ti.z;
       if (j < nlocal) {
         f[j][0] -= fi.x;
         f[j][1] -= fi.y;
@@ -385,6 +392,12 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
       }
       if (evflag) ev_tally_xyz(i, j, nlocal, 0, c.energy, 0.0, fi.x, fi.y, fi.z, delx, dely, delz);
     }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    torque[i][0] += txi;
+    torque[i][1] += tyi;
+    torque[i][2] += tzi;
   }
   if (kHistory && advance) history_dirty = true;
 }

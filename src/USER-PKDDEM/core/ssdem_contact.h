@@ -71,8 +71,8 @@ struct SsdemSphere {
 
 // Per-contact memory. normal == 0 means "no contact yet": the state of a fresh slot.
 struct SsdemHistory {
-  Vec3 spring;    // tangential spring S, in the tangent plane of `normal`
-  Vec3 normal;    // unit normal at the last update
+  Vec3 spring{};    // tangential spring S, in the tangent plane of `normal`
+  Vec3 normal{};    // unit normal at the last update
   double age = 0.0;    // time in contact
   double sqrt_reduced_mass = 0.0;    // of the pair, kept from the contact's first step
   static constexpr int size = 8;    // number of doubles, for packing
@@ -96,13 +96,15 @@ struct SsdemHistory {
   bool in_contact() const { return !is_zero(normal); }
 };
 
+// Written whole by an evaluation that returns true, and uninitialised before: a contact loop
+// makes one per pair.
 struct SsdemContact {
   Vec3 force;              // total force on p (on n: -force)
-  Vec3 torque_p, torque_n;
+  Vec3 torque_p{}, torque_n{};
   Vec3 tangential_force;   // its tangential part, on p
-  double normal_force = 0.0;    // repulsive positive
-  double overlap = 0.0;
-  double energy = 0.0;          // elastic energy stored in the springs
+  double normal_force;     // repulsive positive
+  double overlap;
+  double energy;           // elastic energy stored in the springs
 };
 
 // Evaluates the contact of p and n (the order is the caller's: p must be the same particle of
@@ -167,7 +169,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
   if constexpr (Damping) fn -= dashpot_weight * c.cn_factor * sqrt_mu * un_pred;
   const double fn_abs = std::fabs(fn);
 
-  Vec3 ft;
+  Vec3 ft{};
   double energy = 0.5 * c.kn * overlap * overlap;
   if constexpr (Friction) {
     Vec3 spring = history.spring;
@@ -195,7 +197,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
     energy += 0.5 * c.kt * norm2(spring);
   }
 
-  Vec3 torque_p, torque_n;
+  Vec3 torque_p{}, torque_n{};
   if constexpr (Friction) {
     const Vec3 arm = cross(nhat, ft);
     torque_p = lp * arm;

@@ -6,10 +6,12 @@
 
 namespace pkddem {
 
+// A trivial type: `Vec3 v;` is uninitialised (no hidden zeroing in hot loops), `Vec3 v{};`
+// and `Vec3()` are zero.
 struct Vec3 {
-  double x = 0.0, y = 0.0, z = 0.0;
+  double x, y, z;
 
-  constexpr Vec3() = default;
+  Vec3() = default;
   constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
   static Vec3 load(const double *p) { return {p[0], p[1], p[2]}; }
   void store(double *p) const { p[0] = x; p[1] = y; p[2] = z; }
