@@ -39,13 +39,15 @@ inline double contact_time(double kn, double en, double reduced_mass)
 struct SsdemParams {
   double kn = 0.0, kt = 0.0;
   double cn_factor = 0.0, ct_factor = 0.0, tau_factor = 0.0;
+  double kt_inv = 0.0;    // 1/kt, or 0 for kt = 0 (no spring to keep)
   double mus = 0.0, mur = 0.0, mut = 0.0;
 
   SsdemParams() = default;
   explicit SsdemParams(const SsdemMaterial &m) :
       kn(m.kn), kt(m.kt), cn_factor(2.0 * damping_ratio(m.en) * std::sqrt(m.kn)),
       ct_factor(2.0 * damping_ratio(m.et) * std::sqrt(m.kt)),
-      tau_factor(contact_time(m.kn, m.en, 1.0)), mus(m.mus), mur(m.mur), mut(m.mut)
+      tau_factor(contact_time(m.kn, m.en, 1.0)), kt_inv(m.kt > 0.0 ? 1.0 / m.kt : 0.0),
+      mus(m.mus), mur(m.mur), mut(m.mut)
   {
   }
 };
@@ -111,8 +113,16 @@ struct SsdemContact {
 // the pair every step, since `history` is kept in p's frame). Returns false, leaving `out`
 // untouched, when the spheres do not overlap. update_history = false evaluates without
 // advancing the spring or the age (LAMMPS's setup and single()).
+// Always inlined into its contact loop: called out of line, its results would go through
+// memory and back (a store-forwarding stall per contact).
+#if defined(__GNUC__)
+#define PKDDEM_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define PKDDEM_HOT_INLINE inline
+#endif
+
 template <bool Damping, bool Friction, bool Rolling, bool Twisting>
-inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const SsdemSphere &n,
+PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const SsdemSphere &n,
                           SsdemHistory &history, double dt, bool update_history,
                           SsdemContact &out)
 {
@@ -191,7 +201,7 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
       const double s_len = norm(spring);
       const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / std::sqrt(ft_sq)) * ft;
       ft = ft_max * dir;
-      if (c.kt > 0.0) spring = (ft_max / c.kt) * dir;
+      spring = (ft_max * c.kt_inv) * dir;
     }
     if (update_history) history.spring = spring;
     energy += 0.5 * c.kt * norm2(spring);
@@ -214,12 +224,16 @@ inline bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const Ssde
     // bouncing contacts, younger than one contact time, feel no rolling or twisting friction
     if (history.age >= c.tau_factor * sqrt_mu) {
       if constexpr (Rolling) {
-        const Vec3 v_rot = lp * cross(p.omega_pred, nhat) - ln * cross(n.omega_pred, nhat);
-        const double v_rot_len = norm(v_rot);
-        if (v_rot_len > 0.0) {
+        // S12: v_rot = l_p (w_p x n) - l_n (w_n x n) = w' x n with w' = l_p w_p - l_n w_n, and
+        // the torque's direction (v_rot x n) / |v_rot| is -w'_perp / |w'_perp|, w'_perp the
+        // part of w' normal to n: no cross product needed.
+        const Vec3 w = lp * p.omega_pred - ln * n.omega_pred;
+        const Vec3 w_perp = w - dot(w, nhat) * nhat;
+        const double w_perp_len = std::sqrt(norm2(w_perp));
+        if (w_perp_len > 0.0) {
           // one lever arm (the reduced radius) for both, so the couple conserves spin
-          const double reduced_radius = p.radius * n.radius / radsum;
-          const Vec3 m = (c.mur * fn_abs * reduced_radius / v_rot_len) * cross(v_rot, nhat);
+          const double scale = c.mur * fn_abs * p.radius * n.radius / (radsum * w_perp_len);
+          const Vec3 m = -scale * w_perp;
           torque_p += m;
           torque_n -= m;
         }
