@@ -3,6 +3,7 @@ numbers they print. A deck reports results with  print "PKD name value"  lines; 
 them as a dict of floats. Each test file is a ctest test that runs its cases and exits non-zero
 if any fails."""
 
+import math
 import os
 import re
 import subprocess
@@ -16,6 +17,14 @@ LMP = ROOT / "bin" / "lmp"
 MPIRUN = ROOT / ".venv" / "bin" / "mpirun"
 PLUGIN = BUILD / "pkddemplugin.so"
 WORK = ROOT / "tests" / "integration" / "work"
+
+# The head of a deck of granular spheres in an open box (SI units), as pair_style ssdem needs.
+SPHERES_HEAD = """units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+"""
 
 _RESULT = re.compile(r"^PKD\s+(\S+)\s+(\S+)\s*$", re.M)
 
@@ -38,6 +47,17 @@ class Run:
             if "ERROR" in line:
                 return line.strip()
         return None
+
+
+def damping_ratio(e):
+    """zeta of a linear spring-dashpot with restitution e: C = 2 zeta sqrt(k mu) (S12 eq. 15)."""
+    ln_e = math.log(e)
+    return -ln_e / math.sqrt(math.pi**2 + ln_e**2)
+
+
+def contact_time(kn, en, mu):
+    """Duration of a contact of the damped linear oscillator, tau = pi sqrt(mu/kn)/sqrt(1-zeta^2)."""
+    return math.pi * math.sqrt(mu / kn) / math.sqrt(1.0 - damping_ratio(en) ** 2)
 
 
 def env():

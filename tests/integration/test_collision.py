@@ -23,22 +23,11 @@ def mass(r):
     return DENSITY * 4.0 / 3.0 * math.pi * r**3    # as LAMMPS' "set density" for a 3d sphere
 
 
-def zeta(en):
-    ln_e = math.log(en)
-    return -ln_e / math.sqrt(math.pi**2 + ln_e**2)
-
-
 def contact_time(en, mu, kn=KN):
-    return math.pi * math.sqrt(mu / kn) / math.sqrt(1.0 - zeta(en) ** 2)
+    return pkdtest.contact_time(kn, en, mu)
 
 
-DECK = """
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.2 0.2 -0.2 0.2 -0.2 0.2
+DECK = pkdtest.SPHERES_HEAD + """region box block -0.2 0.2 -0.2 0.2 -0.2 0.2
 create_box 1 box
 create_atoms 1 single {x1:.17g} 0 0
 create_atoms 1 single {x2:.17g} 0 0

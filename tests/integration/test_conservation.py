@@ -59,13 +59,7 @@ def data_file(x, radius, v, omega):
 KN = 5.0e4
 EN = 0.5
 
-DECK = """
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-newton {newton}
+DECK = pkdtest.SPHERES_HEAD + """newton {newton}
 read_data cluster.data
 pair_style ssdem
 pair_coeff * * kn {kn:.17g} en {en} et 0.6 mus 0.5 mur {mur} mut {mut}
@@ -84,9 +78,7 @@ def timestep(radius):
     # the smallest pair (two of the lightest spheres) has the shortest contact time
     m = DENSITY * 4.0 / 3.0 * math.pi * np.min(radius) ** 3
     mu = m / 2.0
-    ln_e = math.log(EN)
-    zeta = -ln_e / math.sqrt(math.pi**2 + ln_e**2)
-    return math.pi * math.sqrt(mu / KN) / math.sqrt(1.0 - zeta**2) / 50.0    # tau/50
+    return pkdtest.contact_time(KN, EN, mu) / 50.0    # tau/50
 
 
 def read_dump(path):

@@ -23,22 +23,11 @@ def mass(r):
     return DENSITY * 4.0 / 3.0 * math.pi * r**3
 
 
-def zeta(e):
-    ln_e = math.log(e)
-    return -ln_e / math.sqrt(math.pi**2 + ln_e**2)
-
-
 def contact_time(en, mu):
-    return math.pi * math.sqrt(mu / KN) / math.sqrt(1.0 - zeta(en) ** 2)
+    return pkdtest.contact_time(KN, en, mu)
 
 
-DECK = """
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block {lo:.17g} {hi:.17g} {lo:.17g} {hi:.17g} {lo:.17g} {hi:.17g}
+DECK = pkdtest.SPHERES_HEAD + """region box block {lo:.17g} {hi:.17g} {lo:.17g} {hi:.17g} {lo:.17g} {hi:.17g}
 create_box 2 box
 create_atoms 1 single 0 0 0
 create_atoms 2 single 0 0 {z2:.17g}

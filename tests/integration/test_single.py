@@ -5,13 +5,7 @@ import numpy as np
 
 import pkdtest
 
-DECK = """
-units           si
-atom_style      sphere
-atom_modify     map array
-boundary        f f f
-comm_modify     vel yes
-region          box block -0.05 0.05 -0.05 0.05 -0.05 0.05
+DECK = pkdtest.SPHERES_HEAD + """region          box block -0.05 0.05 -0.05 0.05 -0.05 0.05
 create_box      2 box
 lattice         sc 0.0098
 region          blob sphere 0 0 0 0.02 units box

@@ -32,13 +32,9 @@ MASS = DENSITY * math.pi / 6.0 * DIAMETER ** 3
 MEFF = MASS / 2.0
 
 
-def zeta(e):
-    return -math.log(e) / math.sqrt(math.pi ** 2 + math.log(e) ** 2)
-
-
 def dashpots(kn, kt, en, et, meff=MEFF):
-    cn = 2.0 * zeta(en) * math.sqrt(kn * meff)
-    ct = 2.0 * zeta(et) * math.sqrt(kt * meff)
+    cn = 2.0 * pkdtest.damping_ratio(en) * math.sqrt(kn * meff)
+    ct = 2.0 * pkdtest.damping_ratio(et) * math.sqrt(kt * meff)
     return cn, ct
 
 
