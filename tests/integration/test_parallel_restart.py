@@ -16,7 +16,6 @@ Checks
    does read_restart + run N: same final positions and velocities.
 """
 
-import math
 import sys
 from pathlib import Path
 
