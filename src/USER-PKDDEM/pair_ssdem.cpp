@@ -10,6 +10,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -213,6 +214,14 @@ void PairSSDEM::init_style()
     const int t = atom->type[i];
     local_rad[t] = std::max(local_rad[t], atom->radius[i]);
     local_mass[t] = std::min(local_mass[t], atom->rmass[i]);
+  }
+  // atoms still to come: fixes that insert them (fix pour, fix deposit) report their radius
+  for (Fix *ifix : modify->get_fix_list()) {
+    for (int t = 1; t <= ntypes; t++) {
+      int itype = t;
+      const auto *inserted = static_cast<const double *>(ifix->extract("radius", itype));
+      if (inserted) local_rad[t] = std::max(local_rad[t], *inserted);
+    }
   }
   MPI_Allreduce(local_rad.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(local_mass.data(), min_mass.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, world);

@@ -56,6 +56,42 @@ def settle_example_reaches_a_random_packing():
     return f"packing fraction {phi:.3f}, coordination {coordination:.2f}"
 
 
+POUR_DECK = """
+units           si
+atom_style      sphere
+boundary        p p fm
+comm_modify     vel yes
+region          box block 0 0.05 0 0.05 0 0.1 units box
+create_box      1 box
+pair_style      ssdem
+pair_coeff      * * kn 2e4 en 0.8 et 0.8 mus 0.4
+region          ins block 0 0.05 0 0.05 0.05 0.09 units box
+fix             pour all pour 300 1 4821 region ins diam one 0.005 dens 2500 2500
+fix             grav all gravity 9.81 vector 0 0 -1
+fix             move all nve/sphere
+fix             floor all wall/gran hooke/history 2e4 NULL 100 NULL 0.4 1 zplane 0 NULL
+timestep        1e-5
+run             30000
+compute         pairs all pair/local dist
+compute         closest all reduce min c_pairs inputs local
+thermo_style    custom step atoms c_closest
+run             0
+print           "PKD atoms $(atoms)"
+print           "PKD closest $(c_closest)"
+"""
+
+
+def poured_beads_collide_though_none_existed_at_the_start():
+    # The box is empty when the run starts: the neighbor cutoff must come from fix pour's
+    # radius, or the beads would fall through each other.
+    run = pkdtest.run(POUR_DECK, "pour")
+    assert run["atoms"] == 300
+    # a resting bed: centres no closer than the diameter less a 3% overlap of the radius
+    assert run["closest"] > 0.005 - 0.03 * 0.0025, run["closest"]
+    return f"closest centres {run['closest'] * 1000:.3f} mm apart"
+
+
 if __name__ == "__main__":
     pkdtest.main([readme_minimal_deck_settles_beads_on_the_floor,
-                  settle_example_reaches_a_random_packing])
+                  settle_example_reaches_a_random_packing,
+                  poured_beads_collide_though_none_existed_at_the_start])
