@@ -295,9 +295,18 @@ template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
   return s;
 }
 
+// The state the last force evaluation saw, for single() between steps: by then an owned
+// atom's velocity is already v(t), so its drift velocity comes from the state fix; a ghost's is
+// still the one communicated before the forces.
 SsdemSphere PairSSDEM::sphere(int i) const
 {
-  return terms_need_prediction() ? sphere_state<true>(i) : sphere_state<false>(i);
+  if (!terms_need_prediction()) return sphere_state<false>(i);
+  SsdemSphere s = sphere_state<true>(i);
+  if (i < atom->nlocal && !update->setupflag) {
+    s.v = Vec3::load(fix_state->drift[i]);
+    s.omega = Vec3::load(fix_state->drift[i] + 3);
+  }
+  return s;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -38,20 +38,21 @@ dump            c all local 1 contacts.txt c_e[1] c_e[2] c_c[*]
 dump            a all custom 1 atoms.txt id fx fy fz tqx tqy tqz
 dump_modify     a sort id format float %.17g
 dump_modify     c format float %.17g
-run             0
+run             1                   # snapshots at the setup and after a regular step
 """
 
 
-def read_dump(path):
-    text = path.read_text().split("ITEM: ")
-    body = [t for t in text if t.startswith("ENTRIES") or t.startswith("ATOMS")][0]
-    return np.array([[float(x) for x in line.split()] for line in body.splitlines()[1:]])
+def read_dumps(path):
+    """Each snapshot's rows, as arrays."""
+    snapshots = []
+    for block in path.read_text().split("ITEM: TIMESTEP")[1:]:
+        body = [t for t in block.split("ITEM: ") if t.startswith(("ENTRIES", "ATOMS"))][0]
+        snapshots.append(np.array([[float(x) for x in line.split()]
+                                   for line in body.splitlines()[1:]]))
+    return snapshots
 
 
-def contacts_sum_to_atom_forces_and_torques():
-    run = pkdtest.run(DECK, "single")
-    contacts = read_dump(run.workdir / "contacts.txt")
-    atoms = read_dump(run.workdir / "atoms.txt")
+def check_snapshot(contacts, atoms):
     assert len(contacts) > 20, "too few contacts to test"
     index = {int(tag): k for k, tag in enumerate(atoms[:, 0])}
     force = np.zeros((len(atoms), 3))
@@ -71,8 +72,19 @@ def contacts_sum_to_atom_forces_and_torques():
     # and the contacts did carry friction, rolling and twisting torques
     assert np.abs(contacts[:, 10:13]).max() > 1e-3 * scale_t
     fn, ft = contacts[:, 5], contacts[:, 6]
-    assert np.all(ft <= np.maximum(0.5, 0.3) * np.abs(fn) * (1 + 1e-12))    # Coulomb limit
-    return f"{len(contacts)} contacts"
+    assert np.all(ft <= 0.5 * np.abs(fn) * (1 + 1e-12))    # the larger mus is the limit
+    return len(contacts)
+
+
+def contacts_sum_to_atom_forces_and_torques():
+    # at a run's setup and after a regular step (where single() must use the drift and
+    # predicted velocities the step's forces used, not the end-of-step ones)
+    run = pkdtest.run(DECK, "single")
+    contacts = read_dumps(run.workdir / "contacts.txt")
+    atoms = read_dumps(run.workdir / "atoms.txt")
+    assert len(contacts) == len(atoms) == 2
+    counts = [check_snapshot(c, a) for c, a in zip(contacts, atoms)]
+    return f"{counts} contacts"
 
 
 if __name__ == "__main__":
