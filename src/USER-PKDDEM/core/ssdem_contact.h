@@ -109,10 +109,6 @@ struct SsdemContact {
   double energy;           // elastic energy stored in the springs
 };
 
-// Evaluates the contact of p and n (the order is the caller's: p must be the same particle of
-// the pair every step, since `history` is kept in p's frame). Returns false, leaving `out`
-// untouched, when the spheres do not overlap. update_history = false evaluates without
-// advancing the spring or the age (LAMMPS's setup and single()).
 // Always inlined into its contact loop: called out of line, its results would go through
 // memory and back (a store-forwarding stall per contact).
 #if defined(__GNUC__)
@@ -121,44 +117,40 @@ struct SsdemContact {
 #define PKDDEM_HOT_INLINE inline
 #endif
 
+// A contact as the force law sees it, whatever the two bodies are (two spheres, or a sphere and
+// a wall). "p" is the sphere whose frame keeps the history; the other body is "n". Filled only
+// as far as the variant's terms need (see the two builders below).
+struct SsdemFrame {
+  Vec3 normal;               // unit, from p towards n
+  double overlap;
+  double lever_p, lever_n;   // from each centre to the contact point (S12's l_p, l_n)
+  double sqrt_mu;            // square root of the reduced mass (0: to be computed)
+  double inv_mass_sum;       // 1/m_p + 1/m_n, from which sqrt_mu is computed when needed
+  Vec3 u_drift;              // n's surface velocity relative to p's, half-step velocities
+  Vec3 u_pred;               // the same with the velocities predicted at the force's time
+  double twist_rate;         // the pair's mean spin about the normal (the spring's twist)
+  Vec3 roll_spin;            // l_p w_p - l_n w_n, predicted: S12's rolling direction
+  double roll_arm;           // lever arm of rolling friction (the reduced radius)
+  double twist_spin;         // (w_n - w_p).normal, predicted: the twisting direction
+  double contact_radius_sq;  // of the circle of contact
+};
+
+// The law of S12 on a frame: forces and torques, and the history advanced.
 template <bool Damping, bool Friction, bool Rolling, bool Twisting>
-PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p, const SsdemSphere &n,
-                          SsdemHistory &history, double dt, bool update_history,
-                          SsdemContact &out)
+PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, SsdemHistory &history,
+                                 double dt, bool update_history, SsdemContact &out)
 {
-  const Vec3 rho = n.x - p.x;
-  const double rsq = norm2(rho);
-  const double radsum = p.radius + n.radius;
-  if (rsq >= radsum * radsum) return false;
-
-  const double r = std::sqrt(rsq);
-  const double rinv = 1.0 / r;
-  const Vec3 nhat = rinv * rho;
-  const double overlap = radsum - r;
-
-  // lever arms to the centre of the intersection circle (S12)
-  const double lp = 0.5 * (p.radius * p.radius - n.radius * n.radius + rsq) * rinv;
-  const double ln = r - lp;
-
-  // velocity of n's surface relative to p's at the contact point:
-  // v_n - v_p + l_n (n x w_n) + l_p (n x w_p)
-  auto surface_velocity = [&](const Vec3 &vp, const Vec3 &wp, const Vec3 &vn, const Vec3 &wn) {
-    return (vn - vp) + cross(nhat, ln * wn + lp * wp);
-  };
   constexpr bool kRates = Damping || Rolling || Twisting;
-  const Vec3 u_pred = kRates ? surface_velocity(p.v_pred, p.omega_pred, n.v_pred, n.omega_pred)
-                             : Vec3();
-  const double un_pred = dot(u_pred, nhat);
-  const Vec3 ut_pred = u_pred - un_pred * nhat;
-  // with the half-step velocities: the drift's own relative motion
-  const Vec3 u_drift = (Damping || Friction) ? surface_velocity(p.v, p.omega, n.v, n.omega)
-                                             : Vec3();
-  const double un_drift = dot(u_drift, nhat);
+  const Vec3 &nhat = f.normal;
+  const double overlap = f.overlap;
+  const double un_pred = dot(f.u_pred, nhat);
+  const Vec3 ut_pred = f.u_pred - un_pred * nhat;
+  const double un_drift = dot(f.u_drift, nhat);
 
   double sqrt_mu = 0.0;
   if constexpr (kRates) {
     sqrt_mu = history.sqrt_reduced_mass;
-    if (sqrt_mu == 0.0) sqrt_mu = std::sqrt(p.mass * n.mass / (p.mass + n.mass));
+    if (sqrt_mu == 0.0) sqrt_mu = 1.0 / std::sqrt(f.inv_mass_sum);
   }
 
   // The dashpot force jumps where a contact begins and ends: its impulse over the step must
@@ -187,10 +179,10 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
       if (!is_zero(history.normal)) {
         // S12's two stages: turn S with the pair's mean spin about the normal, then with the
         // normal itself from its last direction to the new one.
-        const Vec3 twist = (0.5 * dt * dot(p.omega + n.omega, history.normal)) * history.normal;
-        spring = rotate_between(rotate_by(spring, twist), history.normal, nhat);
+        spring = rotate_between(rotate_by(spring, (dt * f.twist_rate) * history.normal),
+                                history.normal, nhat);
       }
-      spring += dt * (u_drift - un_drift * nhat);
+      spring += dt * (f.u_drift - un_drift * nhat);
     }
     ft = c.kt * spring;
     if constexpr (Damping) ft += (dashpot_weight * c.ct_factor * sqrt_mu) * ut_pred;
@@ -210,8 +202,8 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
   Vec3 torque_p{}, torque_n{};
   if constexpr (Friction) {
     const Vec3 arm = cross(nhat, ft);
-    torque_p = lp * arm;
-    torque_n = ln * arm;
+    torque_p = f.lever_p * arm;
+    torque_n = f.lever_n * arm;
   }
 
   if (update_history) {
@@ -227,22 +219,19 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
         // S12: v_rot = l_p (w_p x n) - l_n (w_n x n) = w' x n with w' = l_p w_p - l_n w_n, and
         // the torque's direction (v_rot x n) / |v_rot| is -w'_perp / |w'_perp|, w'_perp the
         // part of w' normal to n: no cross product needed.
-        const Vec3 w = lp * p.omega_pred - ln * n.omega_pred;
-        const Vec3 w_perp = w - dot(w, nhat) * nhat;
+        const Vec3 w_perp = f.roll_spin - dot(f.roll_spin, nhat) * nhat;
         const double w_perp_len = std::sqrt(norm2(w_perp));
         if (w_perp_len > 0.0) {
           // one lever arm (the reduced radius) for both, so the couple conserves spin
-          const double scale = c.mur * fn_abs * p.radius * n.radius / (radsum * w_perp_len);
-          const Vec3 m = -scale * w_perp;
+          const Vec3 m = (-c.mur * fn_abs * f.roll_arm / w_perp_len) * w_perp;
           torque_p += m;
           torque_n -= m;
         }
       }
       if constexpr (Twisting) {
-        const double w_rel = dot(n.omega_pred - p.omega_pred, nhat);
-        if (w_rel != 0.0) {
-          const double rc = std::sqrt(std::fmax(p.radius * p.radius - lp * lp, 0.0));
-          const Vec3 m = (std::copysign(c.mut * fn_abs * rc, w_rel)) * nhat;
+        if (f.twist_spin != 0.0) {
+          const double rc = std::sqrt(std::fmax(f.contact_radius_sq, 0.0));
+          const Vec3 m = (std::copysign(c.mut * fn_abs * rc, f.twist_spin)) * nhat;
           torque_p += m;
           torque_n -= m;
         }
@@ -257,6 +246,53 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
   out.normal_force = fn;
   out.overlap = overlap;
   out.energy = energy;
+}
+
+// Evaluates the contact of spheres p and n (the order is the caller's: p must be the same
+// particle of the pair every step, since `history` is kept in p's frame). Returns false, leaving
+// `out` untouched, when the spheres do not overlap. update_history = false evaluates without
+// advancing the spring or the age (LAMMPS's setup and single()).
+template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
+                                     const SsdemSphere &n, SsdemHistory &history, double dt,
+                                     bool update_history, SsdemContact &out)
+{
+  const Vec3 rho = n.x - p.x;
+  const double rsq = norm2(rho);
+  const double radsum = p.radius + n.radius;
+  if (rsq >= radsum * radsum) return false;
+
+  SsdemFrame f;
+  const double r = std::sqrt(rsq);
+  const double rinv = 1.0 / r;
+  f.normal = rinv * rho;
+  f.overlap = radsum - r;
+  // lever arms to the centre of the intersection circle (S12)
+  f.lever_p = 0.5 * (p.radius * p.radius - n.radius * n.radius + rsq) * rinv;
+  f.lever_n = r - f.lever_p;
+
+  // velocity of n's surface relative to p's at the contact point:
+  // v_n - v_p + l_n (n x w_n) + l_p (n x w_p)
+  auto surface_velocity = [&](const Vec3 &vp, const Vec3 &wp, const Vec3 &vn, const Vec3 &wn) {
+    return (vn - vp) + cross(f.normal, f.lever_n * wn + f.lever_p * wp);
+  };
+  if constexpr (Damping || Rolling || Twisting) {
+    f.u_pred = surface_velocity(p.v_pred, p.omega_pred, n.v_pred, n.omega_pred);
+    f.inv_mass_sum = 1.0 / p.mass + 1.0 / n.mass;
+  } else {
+    f.u_pred = Vec3();
+  }
+  f.u_drift = (Damping || Friction) ? surface_velocity(p.v, p.omega, n.v, n.omega) : Vec3();
+  if constexpr (Friction) f.twist_rate = 0.5 * dot(p.omega + n.omega, history.normal);
+  if constexpr (Rolling) {
+    f.roll_spin = f.lever_p * p.omega_pred - f.lever_n * n.omega_pred;
+    f.roll_arm = p.radius * n.radius / radsum;
+  }
+  if constexpr (Twisting) {
+    f.twist_spin = dot(n.omega_pred - p.omega_pred, f.normal);
+    f.contact_radius_sq = p.radius * p.radius - f.lever_p * f.lever_p;
+  }
+  ssdem_law<Damping, Friction, Rolling, Twisting>(c, f, history, dt, update_history, out);
   return true;
 }
 
