@@ -9,9 +9,19 @@ namespace {
 using ContactFn = bool (*)(const SsdemParams &, const SsdemSphere &, const SsdemSphere &,
                            SsdemHistory &, double, bool, SsdemContact &);
 
+using WallContactFn = void (*)(const SsdemParams &, const SsdemSphere &, const Vec3 &, double,
+                               const Vec3 &, const Vec3 &, SsdemHistory &, double, bool,
+                               SsdemContact &);
+
 template <int Index> constexpr ContactFn variant()
 {
   return &ssdem_contact<(Index & 1) != 0, (Index & 2) != 0, (Index & 4) != 0, (Index & 8) != 0>;
+}
+
+template <int Index> constexpr WallContactFn wall_variant()
+{
+  return &ssdem_wall_contact<(Index & 1) != 0, (Index & 2) != 0, (Index & 4) != 0,
+                             (Index & 8) != 0>;
 }
 
 template <int... I> constexpr std::array<ContactFn, 16> table(std::integer_sequence<int, I...>)
@@ -19,7 +29,15 @@ template <int... I> constexpr std::array<ContactFn, 16> table(std::integer_seque
   return {variant<I>()...};
 }
 
+template <int... I>
+constexpr std::array<WallContactFn, 16> wall_table(std::integer_sequence<int, I...>)
+{
+  return {wall_variant<I>()...};
+}
+
 constexpr std::array<ContactFn, 16> kVariants = table(std::make_integer_sequence<int, 16>{});
+constexpr std::array<WallContactFn, 16> kWallVariants =
+    wall_table(std::make_integer_sequence<int, 16>{});
 }    // namespace
 
 bool ssdem_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c, const SsdemSphere &p,
@@ -27,6 +45,16 @@ bool ssdem_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c, const 
                            bool update_history, SsdemContact &out)
 {
   return kVariants[terms.index()](c, p, n, history, dt, update_history, out);
+}
+
+void ssdem_wall_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c,
+                                const SsdemSphere &p, const Vec3 &normal_to_sphere,
+                                double overlap, const Vec3 &wall_velocity, const Vec3 &wall_spin,
+                                SsdemHistory &history, double dt, bool update_history,
+                                SsdemContact &out)
+{
+  kWallVariants[terms.index()](c, p, normal_to_sphere, overlap, wall_velocity, wall_spin,
+                               history, dt, update_history, out);
 }
 
 }    // namespace pkddem

@@ -296,10 +296,55 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
   return true;
 }
 
+// A sphere p against a wall (infinite mass, infinite radius) whose nearest point, normal and
+// overlap are `touch` (core/wall_geometry.h: wall_contact), and whose material at that point
+// moves with `wall_velocity` and spins with `wall_spin` (both zero for a fixed wall). Forces
+// and torques are on p (on the wall: -force, torque_n). The lever arm to the contact point is
+// the distance from p's centre to it; rolling friction's arm is p's radius (the reduced radius
+// of a sphere and a flat surface).
+template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+PKDDEM_HOT_INLINE void ssdem_wall_contact(const SsdemParams &c, const SsdemSphere &p,
+                                          const Vec3 &normal_to_sphere, double overlap,
+                                          const Vec3 &wall_velocity, const Vec3 &wall_spin,
+                                          SsdemHistory &history, double dt, bool update_history,
+                                          SsdemContact &out)
+{
+  SsdemFrame f;
+  f.normal = -normal_to_sphere;    // from p towards the wall
+  f.overlap = overlap;
+  f.lever_p = p.radius - overlap;
+  f.lever_n = 0.0;
+  auto surface_velocity = [&](const Vec3 &vp, const Vec3 &wp) {
+    return (wall_velocity - vp) + f.lever_p * cross(f.normal, wp);
+  };
+  if constexpr (Damping || Rolling || Twisting) {
+    f.u_pred = surface_velocity(p.v_pred, p.omega_pred);
+    f.inv_mass_sum = 1.0 / p.mass;
+  } else {
+    f.u_pred = Vec3();
+  }
+  f.u_drift = (Damping || Friction) ? surface_velocity(p.v, p.omega) : Vec3();
+  if constexpr (Friction) f.twist_rate = 0.5 * dot(p.omega + wall_spin, history.normal);
+  if constexpr (Rolling) {
+    f.roll_spin = f.lever_p * (p.omega_pred - wall_spin);
+    f.roll_arm = p.radius;
+  }
+  if constexpr (Twisting) {
+    f.twist_spin = dot(wall_spin - p.omega_pred, f.normal);
+    f.contact_radius_sq = p.radius * p.radius - f.lever_p * f.lever_p;
+  }
+  ssdem_law<Damping, Friction, Rolling, Twisting>(c, f, history, dt, update_history, out);
+}
+
 // The same law with the terms chosen at run time (tests, single(), rarely-called paths).
 bool ssdem_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c, const SsdemSphere &p,
                            const SsdemSphere &n, SsdemHistory &history, double dt,
                            bool update_history, SsdemContact &out);
+void ssdem_wall_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c,
+                                const SsdemSphere &p, const Vec3 &normal_to_sphere,
+                                double overlap, const Vec3 &wall_velocity, const Vec3 &wall_spin,
+                                SsdemHistory &history, double dt, bool update_history,
+                                SsdemContact &out);
 
 }    // namespace pkddem
 
