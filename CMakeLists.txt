@@ -37,7 +37,8 @@ add_library(pkddem_core STATIC
   src/USER-PKDDEM/core/ssdem_contact.cpp
   src/USER-PKDDEM/core/ssdem_material.cpp
   src/USER-PKDDEM/core/contact_history_store.cpp
-  src/USER-PKDDEM/core/wall_geometry.cpp)
+  src/USER-PKDDEM/core/wall_geometry.cpp
+  src/USER-PKDDEM/core/wall_spec.cpp)
 target_include_directories(pkddem_core PUBLIC src/USER-PKDDEM)
 
 # The LAMMPS plugin: LAMMPS loads every file on LAMMPS_PLUGIN_PATH ending in plugin.so.

@@ -1,0 +1,294 @@
+#include "wall_spec.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace pkddem {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool to_number(const std::string &word, double &value)
+{
+  char *end = nullptr;
+  errno = 0;
+  value = std::strtod(word.c_str(), &end);
+  return end != word.c_str() && *end == '\0' && errno == 0 && std::isfinite(value);
+}
+
+const std::map<std::string, WallType> &wall_types()
+{
+  static const std::map<std::string, WallType> types = {
+      {"plane", WallType::Plane},
+      {"disk", WallType::Disk},
+      {"rectangle", WallType::Rectangle},
+      {"triangle", WallType::Triangle},
+      {"cylinder-infinite", WallType::CylinderInfinite},
+      {"cylinder-finite", WallType::CylinderFinite},
+      {"shell", WallType::Shell}};
+  return types;
+}
+
+// pkdgrav's material tokens and pair_coeff ssdem's, to the latter
+const std::map<std::string, std::string> &material_names()
+{
+  static const std::map<std::string, std::string> names = {
+      {"epsn", "en"}, {"epst", "et"}, {"k_n", "kn"},  {"k_t", "kt"},   {"mu_s", "mus"},
+      {"mu_r", "mur"}, {"mu_t", "mut"}, {"en", "en"}, {"et", "et"},    {"kn", "kn"},
+      {"kt", "kt"},   {"mus", "mus"}, {"mur", "mur"}, {"mut", "mut"}};
+  return names;
+}
+
+Vec3 rotate_about(const Vec3 &v, const Vec3 &unit_axis, double angle)
+{
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * v + s * cross(unit_axis, v) + ((1.0 - c) * dot(unit_axis, v)) * unit_axis;
+}
+
+}    // namespace
+
+bool WallMotion::moves() const
+{
+  return !is_zero(velocity) || osc_ampl != 0.0 || ang_speed != 0.0;
+}
+
+std::string parse_wall(const std::vector<std::string> &words, WallSpec &out)
+{
+  out = WallSpec();
+  if (words.size() < 2 || words[0] != "type")
+    return "a wall starts with 'type NAME' (plane, disk, rectangle, triangle, "
+           "cylinder-infinite, cylinder-finite or shell)";
+  const auto type = wall_types().find(words[1]);
+  if (type == wall_types().end()) return "unknown wall type " + words[1];
+  out.geometry.type = type->second;
+  bool has_orient = false;
+
+  std::size_t k = 2;
+  auto numbers = [&](const std::string &key, int count, double *values) -> std::string {
+    if (k + count > words.size())
+      return "keyword " + key + " needs " + std::to_string(count) + " value" +
+          (count > 1 ? "s" : "");
+    for (int n = 0; n < count; n++)
+      if (!to_number(words[k + n], values[n]))
+        return "value of " + key + " is not a number: " + words[k + n];
+    k += count;
+    return "";
+  };
+
+  while (k < words.size()) {
+    const std::string key = words[k++];
+    double v[3];
+    std::string problem;
+    WallGeometry &g = out.geometry;
+    WallMotion &m = out.motion;
+    if (key == "origin" || key == "orient" || key == "vertex1" || key == "vertex2" ||
+        key == "velocity" || key == "osc-vec") {
+      problem = numbers(key, 3, v);
+      if (problem.empty()) {
+        const Vec3 vec{v[0], v[1], v[2]};
+        if (key == "origin") g.origin = vec;
+        else if (key == "orient") {
+          g.orient = vec;
+          has_orient = true;
+        }
+        else if (key == "vertex1") g.vertex1 = vec;
+        else if (key == "vertex2") g.vertex2 = vec;
+        else if (key == "velocity") m.velocity = vec;
+        else {
+          if (!(norm(vec) > 0.0)) return "osc-vec must be a nonzero vector";
+          m.osc_vec = (1.0 / norm(vec)) * vec;
+        }
+      }
+    } else if (key == "radius" || key == "hole-radius" || key == "length" || key == "taper" ||
+               key == "open-angle" || key == "osc-ampl" || key == "osc-freq" ||
+               key == "osc-phase" || key == "ang-speed" || key == "transparency" ||
+               key == "color") {
+      problem = numbers(key, 1, v);
+      if (problem.empty()) {
+        if (key == "radius") g.radius = v[0];
+        else if (key == "hole-radius") g.hole_radius = v[0];
+        else if (key == "length") g.length = v[0];
+        else if (key == "taper") g.taper = v[0];
+        else if (key == "open-angle") g.open_angle = v[0] * kPi / 180.0;
+        else if (key == "osc-ampl") m.osc_ampl = v[0];
+        else if (key == "osc-freq") m.osc_freq = v[0];
+        else if (key == "osc-phase") m.osc_phase = v[0] * kPi / 180.0;
+        else if (key == "ang-speed") m.ang_speed = v[0];
+        else if (key == "transparency") {
+          if (v[0] < 0.0 || v[0] > 1.0) return "transparency must lie in [0,1], not " + words[k - 1];
+          out.transparency = v[0];
+        } else out.color = static_cast<int>(v[0]);
+      }
+    } else if (material_names().count(key)) {
+      problem = numbers(key, 1, v);
+      if (problem.empty()) problem = out.material.set(material_names().at(key), v[0]);
+    } else {
+      return "unknown wall keyword " + key;
+    }
+    if (!problem.empty()) return problem;
+  }
+
+  WallGeometry &g = out.geometry;
+  if ((g.type == WallType::Rectangle || g.type == WallType::Triangle) && !has_orient) {
+    const Vec3 n = cross(g.vertex1, g.vertex2);
+    if (norm(n) > 0.0) g.orient = n;
+  }
+  normalize_wall(g);
+  const std::string problem = check_wall(g);
+  if (!problem.empty()) return words[1] + ": " + problem;
+  if (out.motion.osc_ampl != 0.0 && !(out.motion.osc_freq > 0.0))
+    return "osc-ampl needs osc-freq > 0";
+  return "";
+}
+
+bool read_wall_file(const std::string &path, std::vector<WallSpec> &walls, std::string &error)
+{
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot open wall file " + path;
+    return false;
+  }
+  // words, with the line each came from, so that an error names its block's first line
+  std::vector<std::pair<std::string, int>> words;
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); lineno++) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::istringstream ws(line);
+    for (std::string w; ws >> w;) words.emplace_back(w, lineno);
+  }
+  walls.clear();
+  std::size_t k = 0;
+  if (words.empty()) {
+    error = path + ": no walls";
+    return false;
+  }
+  while (k < words.size()) {
+    if (words[k].first != "wall") {
+      error = path + ":" + std::to_string(words[k].second) + ": expected 'wall', found " +
+          words[k].first;
+      return false;
+    }
+    const int first_line = words[k].second;
+    std::vector<std::string> block;
+    for (k++; k < words.size() && words[k].first != "wall"; k++) block.push_back(words[k].first);
+    WallSpec spec;
+    const std::string problem = parse_wall(block, spec);
+    if (!problem.empty()) {
+      error = path + ":" + std::to_string(first_line) + ": " + problem;
+      return false;
+    }
+    walls.push_back(spec);
+  }
+  return true;
+}
+
+bool read_stl(const std::string &path, double scale, const Vec3 &shift,
+              std::vector<WallGeometry> &triangles, std::string &error)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot open STL file " + path;
+    return false;
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  triangles.clear();
+  auto add = [&](const Vec3 (&v)[3]) {
+    WallGeometry t;
+    t.type = WallType::Triangle;
+    t.origin = scale * v[0] + shift;
+    t.vertex1 = scale * (v[1] - v[0]);
+    t.vertex2 = scale * (v[2] - v[0]);
+    const Vec3 n = cross(t.vertex1, t.vertex2);
+    if (!(norm(n) > 0.0)) return;    // a degenerate facet touches nothing
+    t.orient = (1.0 / norm(n)) * n;
+    triangles.push_back(t);
+  };
+
+  // binary: 80-byte header, a 32-bit count, 50 bytes a facet; its size says which it is
+  if (bytes.size() >= 84) {
+    std::uint32_t count = 0;
+    std::memcpy(&count, bytes.data() + 80, 4);
+    if (bytes.size() == 84 + 50ull * count) {
+      for (std::uint32_t f = 0; f < count; f++) {
+        const char *facet = bytes.data() + 84 + 50ull * f;
+        float xyz[12];
+        std::memcpy(xyz, facet, sizeof xyz);
+        const Vec3 v[3] = {{xyz[3], xyz[4], xyz[5]}, {xyz[6], xyz[7], xyz[8]},
+                           {xyz[9], xyz[10], xyz[11]}};
+        add(v);
+      }
+      if (triangles.empty()) error = path + ": no usable facets";
+      return !triangles.empty();
+    }
+  }
+
+  std::istringstream text(bytes);
+  std::string word;
+  if (!(text >> word) || word != "solid") {
+    error = path + ": neither a binary STL nor an ASCII one (starting with 'solid')";
+    return false;
+  }
+  Vec3 v[3];
+  int nvertex = 0;
+  while (text >> word) {
+    if (word == "vertex") {
+      double x, y, z;
+      if (!(text >> x >> y >> z)) {
+        error = path + ": a vertex needs three numbers";
+        return false;
+      }
+      if (nvertex == 3) {
+        error = path + ": a facet has more than three vertices";
+        return false;
+      }
+      v[nvertex++] = {x, y, z};
+    } else if (word == "endfacet") {
+      if (nvertex != 3) {
+        error = path + ": a facet has " + std::to_string(nvertex) + " vertices, not 3";
+        return false;
+      }
+      add(v);
+      nvertex = 0;
+    }
+  }
+  if (triangles.empty()) error = path + ": no usable facets";
+  return !triangles.empty();
+}
+
+WallGeometry wall_at(const WallSpec &wall, double t)
+{
+  WallGeometry g = wall.geometry;
+  const WallMotion &m = wall.motion;
+  g.origin += t * m.velocity;
+  if (m.osc_ampl != 0.0)
+    g.origin += (m.osc_ampl * (std::sin(2.0 * kPi * m.osc_freq * t + m.osc_phase) -
+                               std::sin(m.osc_phase))) * m.osc_vec;
+  if (m.ang_speed != 0.0 && (g.type == WallType::Rectangle || g.type == WallType::Triangle)) {
+    // the edges turn about orient through the origin (the corner they start from)
+    g.vertex1 = rotate_about(g.vertex1, g.orient, m.ang_speed * t);
+    g.vertex2 = rotate_about(g.vertex2, g.orient, m.ang_speed * t);
+  }
+  return g;
+}
+
+Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 &point, double t)
+{
+  const WallMotion &m = wall.motion;
+  Vec3 v = m.velocity;
+  if (m.osc_ampl != 0.0) {
+    const double w = 2.0 * kPi * m.osc_freq;
+    v += (m.osc_ampl * w * std::cos(w * t + m.osc_phase)) * m.osc_vec;
+  }
+  if (m.ang_speed != 0.0) v += cross(wall_spin(wall), point - now.origin);
+  return v;
+}
+
+}    // namespace pkddem

@@ -1,0 +1,62 @@
+// pkddem: walls as pkdgrav users write them (Richardson et al. 2011; the seed's "Boundary
+// Conditions" slide): the words of a wall (its type, geometry, motion, material and
+// transparency), wall files of such blocks, STL meshes as sets of triangle walls, and where a
+// moving wall is at a time. Engine-free; groundwork for fix wall/pkd (issue 3).
+#ifndef PKDDEM_CORE_WALL_SPEC_H
+#define PKDDEM_CORE_WALL_SPEC_H
+
+#include "ssdem_material.h"
+#include "wall_geometry.h"
+
+#include <string>
+#include <vector>
+
+namespace pkddem {
+
+// Translation (constant velocity plus an oscillation along osc_vec) and a rotation about the
+// wall's orient through its origin.
+struct WallMotion {
+  Vec3 velocity{};
+  double osc_ampl = 0.0, osc_freq = 0.0, osc_phase = 0.0;    // phase in radians
+  Vec3 osc_vec{0.0, 0.0, 1.0};
+  double ang_speed = 0.0;    // radians per time, right-handed about orient
+  bool moves() const;
+};
+
+struct WallSpec {
+  WallGeometry geometry;    // at time 0
+  WallMotion motion;
+  SsdemMaterialSpec material;    // only the values given; the rest come from the particle's type
+  double transparency = 0.0;     // pkdgrav's rendering hint, kept for output
+  int color = 0;
+};
+
+// Reads the words of one wall, "type plane origin 0 0 0 orient 0 0 1 velocity ..." (the
+// leading "wall" of a file block already taken off). Keywords are pkdgrav's (origin orient
+// vertex1 vertex2 radius hole-radius length taper open-angle velocity osc-ampl osc-freq
+// osc-phase osc-vec ang-speed epsn epst k_n k_t mu_s mu_r mu_t color transparency), with
+// pair_coeff ssdem's material names (kn kt en et mus mur mut) accepted too. open-angle and
+// osc-phase are in degrees. Returns "" or what is wrong, naming the keyword and value.
+std::string parse_wall(const std::vector<std::string> &words, WallSpec &out);
+
+// A wall file: blocks that each start with "wall", one keyword and its values a line (or any
+// layout: words are read in order); '#' starts a comment.
+bool read_wall_file(const std::string &path, std::vector<WallSpec> &walls, std::string &error);
+
+// The triangles of an ASCII or binary STL file, scaled by `scale` and then shifted by `shift`.
+bool read_stl(const std::string &path, double scale, const Vec3 &shift,
+              std::vector<WallGeometry> &triangles, std::string &error);
+
+// The wall's geometry at time t (origin moved; a rectangle's or triangle's edges turned about
+// orient by ang_speed t; the other shapes are symmetric about orient and do not change).
+WallGeometry wall_at(const WallSpec &wall, double t);
+
+// Velocity of the wall's material at `point` (on the wall at time t).
+Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 &point, double t);
+
+// The wall's spin vector.
+inline Vec3 wall_spin(const WallSpec &wall) { return wall.motion.ang_speed * wall.geometry.orient; }
+
+}    // namespace pkddem
+
+#endif
