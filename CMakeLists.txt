@@ -46,7 +46,8 @@ configure_file(src/USER-PKDDEM/version_pkddem.h.in version_pkddem.h @ONLY)
 add_library(pkddemplugin MODULE
   src/USER-PKDDEM/pkddem_plugin.cpp
   src/USER-PKDDEM/pair_ssdem.cpp
-  src/USER-PKDDEM/fix_ssdem_state.cpp)
+  src/USER-PKDDEM/fix_ssdem_state.cpp
+  src/USER-PKDDEM/fix_wall_pkd.cpp)
 set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)

@@ -295,6 +295,16 @@ template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
   return s;
 }
 
+const double *PairSSDEM::predicted_velocity(int i) const
+{
+  return terms_need_prediction() && fix_state ? fix_state->predicted[i] : nullptr;
+}
+
+const double *PairSSDEM::setup_drift_velocity(int i) const
+{
+  return terms_need_prediction() && fix_state && update->setupflag ? fix_state->drift[i] : nullptr;
+}
+
 // The state the last force evaluation saw, for single() between steps: by then an owned
 // atom's velocity is already v(t), so its drift velocity comes from the state fix; a ghost's is
 // still the one communicated before the forces.

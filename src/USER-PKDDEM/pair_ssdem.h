@@ -39,6 +39,15 @@ class PairSSDEM : public Pair {
   bool terms_need_history() const { return terms.history(); }
   bool terms_need_prediction() const { return terms.damping || terms.rolling || terms.twisting; }
 
+  // for fix wall/pkd: the material of type t with itself, the overlap alarms, and the
+  // predicted velocities of atom i (or nullptr when this style makes none)
+  const pkddem::SsdemMaterial &type_material(int t) const { return material[t * ntypes1 + t]; }
+  double overlap_warn_fraction() const { return overlap_warn; }
+  double overlap_error_fraction() const { return overlap_error; }
+  const double *predicted_velocity(int i) const;
+  // the drift velocities of the last step's force evaluation, which a run's setup repeats
+  const double *setup_drift_velocity(int i) const;
+
   static constexpr const char *STATE_FIX_ID = "PKDDEM_SSDEM_STATE";
 
  protected:

@@ -3,6 +3,7 @@
    declared here from the LAMMPS documentation of the plugin command. */
 
 #include "fix_ssdem_state.h"
+#include "fix_wall_pkd.h"
 #include "pair_ssdem.h"
 
 #include "lammps.h"
@@ -33,6 +34,11 @@ void *create_pair_ssdem(void *lmp)
   return new LAMMPS_NS::PairSSDEM(static_cast<LAMMPS_NS::LAMMPS *>(lmp));
 }
 
+void *create_fix_wall_pkd(void *lmp, int narg, char **arg)
+{
+  return new LAMMPS_NS::FixWallPkd(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+}
+
 void *create_fix_ssdem_state(void *lmp, int narg, char **arg)
 {
   return new LAMMPS_NS::FixSsdemState(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
@@ -58,5 +64,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = LAMMPS_NS::FixSsdemState::STYLE;
   plugin.info = "pkddem " PKDDEM_VERSION ": per-atom state of pair_style ssdem (internal)";
   plugin.creator.fix = &create_fix_ssdem_state;
+  register_style(&plugin, lmp);
+
+  plugin.name = "wall/pkd";
+  plugin.info = "pkddem " PKDDEM_VERSION ": pkdgrav's walls with the ssdem contact law";
+  plugin.creator.fix = &create_fix_wall_pkd;
   register_style(&plugin, lmp);
 }

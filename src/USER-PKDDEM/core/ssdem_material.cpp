@@ -30,6 +30,8 @@ bool SsdemMaterialSpec::is_keyword(const std::string &key) const
 std::string SsdemMaterialSpec::set(const std::string &key, double value)
 {
   if (!std::isfinite(value)) return key + " must be finite, not " + format_value(value);
+  for (unsigned k = 0; k < sizeof(kKeywords) / sizeof(kKeywords[0]); k++)
+    if (key == kKeywords[k]) given |= 1u << k;
   if (key == "kn") {
     if (value <= 0.0) return "kn must be > 0, not " + format_value(value);
     m.kn = value;
@@ -56,6 +58,15 @@ std::string SsdemMaterialSpec::finish()
   if (!has_kn) return "kn is required";
   if (!has_kt) m.kt = 2.0 / 7.0 * m.kn;
   return "";
+}
+
+void SsdemMaterialSpec::apply_given(SsdemMaterial &base) const
+{
+  double *fields[] = {&base.kn, &base.kt, &base.en, &base.et, &base.mus, &base.mur, &base.mut};
+  const double values[] = {m.kn, m.kt, m.en, m.et, m.mus, m.mur, m.mut};
+  for (unsigned k = 0; k < 7; k++)
+    if (given & (1u << k)) *fields[k] = values[k];
+  if (has_kn && !has_kt) base.kt = 2.0 / 7.0 * m.kn;
 }
 
 SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b)

@@ -20,6 +20,12 @@ struct SsdemMaterialSpec {
   std::string set(const std::string &key, double value);
   // Applies the defaults (kt = 2/7 kn); returns "" or what is missing.
   std::string finish();
+  // Overrides `base` with the values that were given (a wall's own material over a particle
+  // type's); kn given without kt takes kt = 2/7 kn.
+  void apply_given(SsdemMaterial &base) const;
+
+ private:
+  unsigned given = 0;    // one bit per keyword of kKeywords
 };
 
 // Geometric-mean mixing of two finished materials, for type pairs I != J not given.

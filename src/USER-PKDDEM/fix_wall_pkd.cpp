@@ -1,0 +1,311 @@
+/* pkddem: fix wall/pkd. Geometry, motion and the contact law live in core/; this file maps
+   LAMMPS atoms, commands, migration and restart files onto them. */
+
+#include "fix_wall_pkd.h"
+
+#include "pair_ssdem.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "update.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using pkddem::SsdemContact;
+using pkddem::SsdemHistory;
+using pkddem::SsdemSphere;
+using pkddem::Vec3;
+using pkddem::WallSpec;
+
+/* ----------------------------------------------------------------------
+   fix ID group wall/pkd TYPE geometry... [motion...] [material...] [transparency T]
+   fix ID group wall/pkd stl FILE [scale s] [origin x y z] [motion...] [material...]
+   fix ID group wall/pkd file WALLS_FILE
+------------------------------------------------------------------------- */
+
+FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), history_size(0), history(nullptr), pair(nullptr), totals_summed(false)
+{
+  if (narg < 4)
+    error->all(FLERR, "Fix wall/pkd: expected a wall type (plane, disk, rectangle, triangle, "
+               "stl, cylinder-infinite, cylinder-finite, shell) or 'file FILE'");
+  if (strcmp(arg[3], "file") == 0) {
+    if (narg != 5) error->all(FLERR, "Fix wall/pkd: file takes one argument, the wall file");
+    std::string problem;
+    if (!pkddem::read_wall_file(arg[4], walls, problem))
+      error->all(FLERR, "Fix wall/pkd: {}", problem);
+  } else {
+    parse_inline(narg, arg);
+  }
+
+  vector_flag = 1;
+  size_vector = 7;
+  global_freq = 1;
+  extvector = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  history_size = static_cast<int>(walls.size()) * SsdemHistory::size;
+  maxexchange = history_size;
+  std::fill(totals_local, totals_local + 7, 0.0);
+  std::fill(totals, totals + 7, 0.0);
+
+  grow_arrays(atom->nmax);
+  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+}
+
+FixWallPkd::~FixWallPkd()
+{
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(history);
+}
+
+void FixWallPkd::parse_inline(int narg, char **arg)
+{
+  std::vector<std::string> words;
+  for (int k = 4; k < narg; k++) words.emplace_back(arg[k]);
+
+  if (strcmp(arg[3], "stl") == 0) {
+    if (words.empty()) error->all(FLERR, "Fix wall/pkd: stl needs a FILE");
+    const std::string path = words[0];
+    double scale = 1.0;
+    Vec3 shift{};
+    std::vector<std::string> rest = {"type", "plane"};
+    for (std::size_t k = 1; k < words.size();) {
+      if (words[k] == "scale") {
+        if (k + 1 >= words.size()) error->all(FLERR, "Fix wall/pkd: stl scale needs a value");
+        scale = utils::numeric(FLERR, words[k + 1], false, lmp);
+        if (!(scale > 0.0)) error->all(FLERR, "Fix wall/pkd: stl scale must be > 0, not {}",
+                                       words[k + 1]);
+        k += 2;
+      } else if (words[k] == "origin") {
+        if (k + 3 >= words.size())
+          error->all(FLERR, "Fix wall/pkd: stl origin needs 3 values");
+        shift = {utils::numeric(FLERR, words[k + 1], false, lmp),
+                 utils::numeric(FLERR, words[k + 2], false, lmp),
+                 utils::numeric(FLERR, words[k + 3], false, lmp)};
+        k += 4;
+      } else {
+        rest.push_back(words[k++]);
+      }
+    }
+    WallSpec common;
+    const std::string problem = pkddem::parse_wall(rest, common);
+    if (!problem.empty()) error->all(FLERR, "Fix wall/pkd stl: {}", problem);
+    if (common.motion.ang_speed != 0.0)
+      error->all(FLERR, "Fix wall/pkd stl: ang-speed is not supported for meshes");
+    std::vector<pkddem::WallGeometry> triangles;
+    std::string stl_problem;
+    if (!pkddem::read_stl(path, scale, shift, triangles, stl_problem))
+      error->all(FLERR, "Fix wall/pkd: {}", stl_problem);
+    for (const auto &t : triangles) {
+      WallSpec w = common;
+      w.geometry = t;
+      walls.push_back(w);
+    }
+    return;
+  }
+
+  words.insert(words.begin(), {"type", arg[3]});
+  WallSpec w;
+  const std::string problem = pkddem::parse_wall(words, w);
+  if (!problem.empty()) error->all(FLERR, "Fix wall/pkd: {}", problem);
+  walls.push_back(w);
+}
+
+int FixWallPkd::setmask()
+{
+  return POST_FORCE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallPkd::init()
+{
+  pair = dynamic_cast<PairSSDEM *>(force->pair_match("ssdem", 1));
+  if (!pair || force->pair != pair)
+    error->all(FLERR, "Fix wall/pkd requires pair_style ssdem (walls take its materials)");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Fix wall/pkd requires atom style sphere");
+
+  // each wall's material against each particle type: the particle's own, overridden by the
+  // values the wall gives
+  const int ntypes = atom->ntypes;
+  params.assign(walls.size() * (ntypes + 1), pkddem::SsdemParams());
+  terms = pkddem::SsdemTerms();
+  for (std::size_t w = 0; w < walls.size(); w++) {
+    const pkddem::SsdemMaterialSpec &given = walls[w].material;
+    for (int t = 1; t <= ntypes; t++) {
+      pkddem::SsdemMaterial m = pair->type_material(t);
+      given.apply_given(m);
+      params[w * (ntypes + 1) + t] = pkddem::SsdemParams(m);
+      terms.damping |= (m.en < 1.0 || m.et < 1.0);
+      terms.friction |= (m.mus > 0.0);
+      terms.rolling |= (m.mur > 0.0);
+      terms.twisting |= (m.mut > 0.0);
+    }
+  }
+}
+
+void FixWallPkd::setup(int)
+{
+  contacts(false);    // as the pair style: a run's setup does not age contacts
+}
+
+void FixWallPkd::post_force(int)
+{
+  contacts(true);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixWallPkd::contacts(bool advance)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask, *type = atom->type;
+  const int nlocal = atom->nlocal, ntypes1 = atom->ntypes + 1;
+  const double dt = update->dt;
+  const double time = update->atime + (update->ntimestep - update->atimestep) * dt;
+  const double fatal = pair->overlap_error_fraction();
+
+  std::fill(totals_local, totals_local + 7, 0.0);
+  totals_summed = false;
+
+  for (std::size_t w = 0; w < walls.size(); w++) {
+    const pkddem::WallGeometry now = pkddem::wall_at(walls[w], time);
+    const Vec3 spin = pkddem::wall_spin(walls[w]);
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      double *slot = history[i] + w * SsdemHistory::size;
+      pkddem::WallContact touch;
+      const Vec3 centre = Vec3::load(x[i]);
+      if (!pkddem::wall_contact(now, centre, radius[i], touch)) {
+        std::fill(slot, slot + SsdemHistory::size, 0.0);
+        continue;
+      }
+      if (touch.overlap > fatal * radius[i])
+        error->one(FLERR, "Fix wall/pkd: atom {} overlaps wall {} by {:.3g} of its radius, beyond "
+                   "pair ssdem's overlap/error {}; reduce the timestep or stiffen the wall",
+                   atom->tag[i], w + 1, touch.overlap / radius[i], fatal);
+
+      SsdemSphere s;
+      s.x = centre;
+      // at a run's setup, the drift velocities of the last step (as pair ssdem does)
+      const double *drift = pair->setup_drift_velocity(i);
+      s.v = Vec3::load(drift ? drift : v[i]);
+      s.omega = Vec3::load(drift ? drift + 3 : omega[i]);
+      const double *pred = pair->predicted_velocity(i);
+      s.v_pred = pred ? Vec3::load(pred) : s.v;
+      s.omega_pred = pred ? Vec3::load(pred + 3) : s.omega;
+      s.radius = radius[i];
+      s.mass = rmass[i];
+
+      SsdemHistory h = SsdemHistory::unpack(slot);
+      SsdemContact c;
+      const Vec3 wall_v = pkddem::wall_velocity_at(walls[w], now, touch.point, time);
+      pkddem::ssdem_wall_contact_dynamic(terms, params[w * ntypes1 + type[i]], s, touch.normal,
+                                         touch.overlap, wall_v, spin, h, dt, advance, c);
+      if (advance) h.pack(slot);
+
+      f[i][0] += c.force.x;
+      f[i][1] += c.force.y;
+      f[i][2] += c.force.z;
+      torque[i][0] += c.torque_p.x;
+      torque[i][1] += c.torque_p.y;
+      torque[i][2] += c.torque_p.z;
+      // on the wall: the opposite force at the contact point, and the couple
+      const Vec3 wall_torque = cross(touch.point - now.origin, -c.force) + c.torque_n;
+      totals_local[0] -= c.force.x;
+      totals_local[1] -= c.force.y;
+      totals_local[2] -= c.force.z;
+      totals_local[3] += wall_torque.x;
+      totals_local[4] += wall_torque.y;
+      totals_local[5] += wall_torque.z;
+      totals_local[6] += 1.0;
+    }
+  }
+}
+
+double FixWallPkd::compute_vector(int n)
+{
+  if (!totals_summed) {
+    MPI_Allreduce(totals_local, totals, 7, MPI_DOUBLE, MPI_SUM, world);
+    totals_summed = true;
+  }
+  return totals[n];
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixWallPkd::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * history_size * sizeof(double);
+}
+
+void FixWallPkd::grow_arrays(int nmax)
+{
+  memory->grow(history, nmax, std::max(history_size, 1), "wall/pkd:history");
+}
+
+void FixWallPkd::copy_arrays(int i, int j, int)
+{
+  std::copy(history[i], history[i] + history_size, history[j]);
+}
+
+void FixWallPkd::set_arrays(int i)
+{
+  std::fill(history[i], history[i] + history_size, 0.0);
+}
+
+int FixWallPkd::pack_exchange(int i, double *buf)
+{
+  std::copy(history[i], history[i] + history_size, buf);
+  return history_size;
+}
+
+int FixWallPkd::unpack_exchange(int nlocal, double *buf)
+{
+  std::copy(buf, buf + history_size, history[nlocal]);
+  return history_size;
+}
+
+int FixWallPkd::pack_restart(int i, double *buf)
+{
+  buf[0] = history_size + 1;
+  std::copy(history[i], history[i] + history_size, buf + 1);
+  return history_size + 1;
+}
+
+void FixWallPkd::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  if (static_cast<int>(extra[nlocal][m]) != history_size + 1)
+    error->one(FLERR, "Fix wall/pkd {}: the restart file holds history for {} walls, this fix "
+               "has {}", id, (static_cast<int>(extra[nlocal][m]) - 1) / SsdemHistory::size,
+               walls.size());
+  std::copy(&extra[nlocal][m + 1], &extra[nlocal][m + 1] + history_size, history[nlocal]);
+}
+
+int FixWallPkd::size_restart(int)
+{
+  return history_size + 1;
+}
+
+int FixWallPkd::maxsize_restart()
+{
+  return history_size + 1;
+}

@@ -1,0 +1,58 @@
+/* pkddem: fix wall/pkd, pkdgrav's walls with pair_style ssdem's contact law. The LAMMPS
+   adapter around core/wall_geometry.h, core/wall_spec.h and ssdem_wall_contact(). */
+#ifndef LMP_FIX_WALL_PKD_H
+#define LMP_FIX_WALL_PKD_H
+
+#include "fix.h"
+
+#include "core/ssdem_contact.h"
+#include "core/wall_spec.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairSSDEM;
+
+class FixWallPkd : public Fix {
+ public:
+  FixWallPkd(class LAMMPS *, int, char **);
+  ~FixWallPkd() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+ private:
+  std::vector<pkddem::WallSpec> walls;
+  int history_size;    // doubles per atom: one SsdemHistory per wall
+  double **history;    // per atom, history_size
+
+  PairSSDEM *pair;
+  pkddem::SsdemTerms terms;
+  std::vector<pkddem::SsdemParams> params;    // [wall * (ntypes + 1) + type]
+
+  // totals over all walls: force and torque (about each wall's origin) the particles exert,
+  // and the number of contacts; summed over ranks when asked for
+  double totals_local[7], totals[7];
+  bool totals_summed;
+
+  void parse_inline(int narg, char **arg);
+  void contacts(bool advance);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
