@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pkddem {
 
@@ -30,6 +31,7 @@ bool finish(const Vec3 &point, const Vec3 &centre, double radius, const Vec3 &on
   if (dist_sq >= radius * radius) return false;
   const double dist = std::sqrt(dist_sq);
   out.point = point;
+  out.distance = dist;
   out.normal = dist > 0.0 ? (1.0 / dist) * gap : on_surface_normal;
   out.overlap = radius - dist;
   out.feature = feature;
@@ -204,6 +206,13 @@ bool wall_contact(const WallGeometry &wall, const Vec3 &centre, double radius, W
     case WallType::Shell: return shell_contact(wall, centre, radius, out);
   }
   return false;
+}
+
+double wall_distance(const WallGeometry &wall, const Vec3 &point)
+{
+  WallContact c;
+  wall_contact(wall, point, std::numeric_limits<double>::infinity(), c);
+  return c.distance;
 }
 
 }    // namespace pkddem

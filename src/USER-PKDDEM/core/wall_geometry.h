@@ -45,7 +45,8 @@ void normalize_wall(WallGeometry &wall);
 struct WallContact {
   Vec3 point;       // nearest point of the wall to the sphere's centre
   Vec3 normal;      // unit vector from point to the centre
-  double overlap;   // sphere radius minus the distance from the centre to point
+  double distance;  // from the centre to point
+  double overlap;   // sphere radius minus distance
   WallFeature feature;
 };
 
@@ -54,6 +55,9 @@ struct WallContact {
 // the wall's orient (plane, disk face, rectangle and triangle faces), or for a centre on a
 // cylinder's axis or at a shell's centre, a fixed direction normal to orient (see the source).
 bool wall_contact(const WallGeometry &wall, const Vec3 &centre, double radius, WallContact &out);
+
+// Distance from `point` to the wall's nearest point.
+double wall_distance(const WallGeometry &wall, const Vec3 &point);
 
 }    // namespace pkddem
 

@@ -291,4 +291,24 @@ Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 
   return v;
 }
 
+double wall_first_contact(const WallSpec &wall, double t0, const Vec3 &x0, const Vec3 &v,
+                          double radius, double horizon, double tolerance)
+{
+  const WallMotion &m = wall.motion;
+  const WallGeometry &g = wall.geometry;
+  // bound of how fast the gap can close: the sphere, the wall's translation, and, for the
+  // shapes that rotation moves (rectangle, triangle), their farthest point's rotation speed
+  double closing = norm(v) + norm(m.velocity) + std::fabs(m.osc_ampl) * 2.0 * kPi * m.osc_freq;
+  if (m.ang_speed != 0.0 && (g.type == WallType::Rectangle || g.type == WallType::Triangle))
+    closing += std::fabs(m.ang_speed) * (norm(g.vertex1) + norm(g.vertex2));
+  double t = 0.0;
+  while (t <= horizon) {
+    const double gap = wall_distance(wall_at(wall, t0 + t), x0 + t * v) - radius;
+    if (gap <= tolerance) return t;
+    if (closing <= 0.0) return -1.0;
+    t += gap / closing;
+  }
+  return -1.0;
+}
+
 }    // namespace pkddem
