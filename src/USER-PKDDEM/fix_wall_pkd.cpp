@@ -155,6 +155,7 @@ void FixWallPkd::init()
       terms.twisting |= (m.mut > 0.0);
     }
   }
+  if (terms.damping || terms.rolling || terms.twisting) pair->request_prediction();
 }
 
 void FixWallPkd::setup(int)

@@ -188,6 +188,7 @@ void PairSSDEM::init_style()
   // resolve every type pair: given, or mixed from I,I and J,J
   const int ntypes = atom->ntypes;
   terms = pkddem::SsdemTerms();
+  prediction_requested = false;
   for (int i = 1; i <= ntypes; i++) {
     for (int j = i; j <= ntypes; j++) {
       if (!setflag[i][j]) {

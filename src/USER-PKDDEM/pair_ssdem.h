@@ -37,7 +37,13 @@ class PairSSDEM : public Pair {
   void save_history(pkddem::ContactHistoryStore &);
   bool history_is_newer() const { return history_dirty; }
   bool terms_need_history() const { return terms.history(); }
-  bool terms_need_prediction() const { return terms.damping || terms.rolling || terms.twisting; }
+  bool terms_need_prediction() const
+  {
+    return terms.damping || terms.rolling || terms.twisting || prediction_requested;
+  }
+  // a fix whose own contacts need predicted velocities (fix wall/pkd with damping) asks for
+  // them at each init, after this style's
+  void request_prediction() { prediction_requested = true; }
 
   // for fix wall/pkd: the material of type t with itself, the overlap alarms, and the
   // predicted velocities of atom i (or nullptr when this style makes none)
@@ -68,6 +74,7 @@ class PairSSDEM : public Pair {
   std::vector<pkddem::SsdemMaterial> material;    // (ntypes+1)^2, row-major
   std::vector<pkddem::SsdemParams> params;
   pkddem::SsdemTerms terms;
+  bool prediction_requested = false;
   int ntypes1 = 0;    // ntypes + 1, the row length of the tables above
   pkddem::SsdemMaterial &material_of(int i, int j) { return material[i * ntypes1 + j]; }
   const pkddem::SsdemParams &params_of(int i, int j) const { return params[i * ntypes1 + j]; }

@@ -38,6 +38,21 @@ bool finish(const Vec3 &point, const Vec3 &centre, double radius, const Vec3 &on
   return true;
 }
 
+// A contact on a flat face with unit normal n, the centre at signed distance d from it: the
+// normal is +-n exactly, also for a centre on the face (|d| = 0), where the direction from the
+// rebuilt nearest point to the centre would be round-off.
+bool finish_face(const Vec3 &centre, double radius, const Vec3 &n, double d, WallContact &out)
+{
+  const double dist = std::fabs(d);
+  if (dist >= radius) return false;
+  out.point = centre - d * n;
+  out.normal = d >= 0.0 ? n : -n;
+  out.distance = dist;
+  out.overlap = radius - dist;
+  out.feature = WallFeature::Face;
+  return true;
+}
+
 // Nearest point of segment [a, b] (in a plane of (axial, radial) coordinates) to p; returns the
 // segment parameter in [0, 1].
 double nearest_on_segment(double pa, double pr, double aa, double ar, double ba, double br)
@@ -50,8 +65,7 @@ double nearest_on_segment(double pa, double pr, double aa, double ar, double ba,
 
 bool plane_contact(const WallGeometry &w, const Vec3 &c, double radius, WallContact &out)
 {
-  const double d = dot(c - w.origin, w.orient);
-  return finish(c - d * w.orient, c, radius, w.orient, WallFeature::Face, out);
+  return finish_face(c, radius, w.orient, dot(c - w.origin, w.orient), out);
 }
 
 bool disk_contact(const WallGeometry &w, const Vec3 &c, double radius, WallContact &out)
@@ -60,8 +74,7 @@ bool disk_contact(const WallGeometry &w, const Vec3 &c, double radius, WallConta
   const Vec3 in_plane = c - d * w.orient;
   const Vec3 radial = in_plane - w.origin;
   const double rho = norm(radial);
-  if (rho <= w.radius && rho >= w.hole_radius)
-    return finish(in_plane, c, radius, w.orient, WallFeature::Face, out);
+  if (rho <= w.radius && rho >= w.hole_radius) return finish_face(c, radius, w.orient, d, out);
   const Vec3 dir = rho > 0.0 ? (1.0 / rho) * radial : fixed_perpendicular(w.orient);
   const double rim = rho > w.radius ? w.radius : w.hole_radius;
   return finish(w.origin + rim * dir, c, radius, w.orient, WallFeature::Rim, out);
@@ -76,9 +89,10 @@ bool rectangle_contact(const WallGeometry &w, const Vec3 &c, double radius, Wall
   const int clamped = (sc != s) + (tc != t);
   const WallFeature feature =
       clamped == 0 ? WallFeature::Face : (clamped == 1 ? WallFeature::Edge : WallFeature::Corner);
-  const Vec3 n = cross(w.vertex1, w.vertex2);
-  return finish(w.origin + sc * w.vertex1 + tc * w.vertex2, c, radius, (1.0 / norm(n)) * n,
-                feature, out);
+  const Vec3 n0 = cross(w.vertex1, w.vertex2);
+  const Vec3 n = (1.0 / norm(n0)) * n0;
+  if (feature == WallFeature::Face) return finish_face(c, radius, n, dot(rel, n), out);
+  return finish(w.origin + sc * w.vertex1 + tc * w.vertex2, c, radius, n, feature, out);
 }
 
 // Nearest point of triangle (a, a + e1, a + e2) by Voronoi regions of its corners and edges.
@@ -106,8 +120,7 @@ bool triangle_contact(const WallGeometry &w, const Vec3 &c, double radius, WallC
   if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
     return finish(b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (cc - b), c, radius, n,
                   WallFeature::Edge, out);
-  const double denom = 1.0 / (va + vb + vc);
-  return finish(a + (vb * denom) * ab + (vc * denom) * ac, c, radius, n, WallFeature::Face, out);
+  return finish_face(c, radius, n, dot(ap, n), out);
 }
 
 // Cylinders in the half-plane of (axial, radial) coordinates through the centre: the wall is a
