@@ -366,11 +366,11 @@ def max_diff(a, b, keys=KEYS):
 # sphere diameter 1, |x| up to 7), velocities (~8) and spins (~0.1). The two runs differ in the
 # order in which contact forces are summed (rank boundaries; neighbor lists rebuilt at a
 # restart), i.e. by ~1e-16 relative per step, grown over 3000 steps of a granular bed (chaotic:
-# contacts open and close). Measured while writing this test: 1 vs 2 ranks 1.2e-13 (positions),
-# 2.3e-12 (velocities), 9.4e-12 (spins); a 1-rank run that only sorts its atoms differently (the
-# control below, run each time) 1.7e-13, 5.3e-12, 2.3e-11. BED_TOL = 1e-9 allows that growth
-# to be 40x larger, and lies 4e7 below what losing one wall's contact history once does
-# (check 3: 4e-2).
+# contacts open and close). Measured while writing this test (two builds of the plugin): 1 vs 2
+# ranks 1.2e-13 (positions), 2.3e-12 (velocities), 6e-12..9.4e-12 (spins); a 1-rank run that only
+# sorts its atoms differently (the control below, run each time) 1.7e-13, 5.3e-12,
+# 7e-12..2.3e-11. BED_TOL = 1e-9 allows that growth to be 40x larger, and lies 2e7 below what
+# losing one wall's contact history once does (check 3: 2e-2..6e-2).
 BED_TOL = 1.0e-9
 
 

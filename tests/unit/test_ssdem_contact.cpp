@@ -291,3 +291,27 @@ TEST(SsdemContact, RestitutionDoesNotDependOnWhereInAStepTheContactStarts)
   EXPECT_LT((hi - lo) / en, 0.002);
   EXPECT_NEAR(0.5 * (hi + lo), en, 0.003 * en);
 }
+
+TEST(SsdemContact, AnEvaluationWithoutUpdateRepeatsASlidingForce)
+{
+  // A sliding contact whose dashpot points partly against the spring: after the update the
+  // spring sits on the Coulomb limit; evaluating again without an update (a run's setup,
+  // single()) must give the force the update applied, not kt S + Ct ut below the limit.
+  SsdemTerms t;
+  t.damping = t.friction = true;
+  const auto prm = params(1e4, 0.5, 0.2, 0.3);
+  SsdemHistory h;
+  h.normal = {1, 0, 0};
+  h.spring = {0, 0.0175, 0};    // kt S = 50 along +y, beyond mus fn = 30
+  h.age = 1.0;
+  // the dashpot (Ct = 34.5) opposes the spring along y and adds along z: the trial force
+  // (39.6, 13.8) is over the limit, the reset spring's (19.6, 13.8) would be under it
+  const auto p = sphere({0, 0, 0}, 1.0, 1.0);
+  const auto n = sphere({1.99, 0, 0}, 1.0, 1.0, {0, -0.3, 0.4});
+  SsdemContact stepped, repeated;
+  ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, 1e-6, true, stepped));
+  ASSERT_EQ(h.slipping, 1.0);
+  ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, 1e-6, false, repeated));
+  EXPECT_NEAR(norm(repeated.force - stepped.force), 0.0, 1e-12 * norm(stepped.force));
+  EXPECT_NEAR(norm(repeated.tangential_force), 0.3 * std::fabs(stepped.normal_force), 1e-12);
+}

@@ -77,7 +77,10 @@ struct SsdemHistory {
   Vec3 normal{};    // unit normal at the last update
   double age = 0.0;    // time in contact
   double sqrt_reduced_mass = 0.0;    // of the pair, kept from the contact's first step
-  static constexpr int size = 8;    // number of doubles, for packing
+  // 1 if the last update slid (its force sat on the Coulomb limit along S): an evaluation that
+  // does not advance the history (a run's setup, single()) then repeats that force
+  double slipping = 0.0;
+  static constexpr int size = 9;    // number of doubles, for packing
 
   void pack(double *buf) const
   {
@@ -85,6 +88,7 @@ struct SsdemHistory {
     normal.store(buf + 3);
     buf[6] = age;
     buf[7] = sqrt_reduced_mass;
+    buf[8] = slipping;
   }
   static SsdemHistory unpack(const double *buf)
   {
@@ -93,6 +97,7 @@ struct SsdemHistory {
     h.normal = Vec3::load(buf + 3);
     h.age = buf[6];
     h.sqrt_reduced_mass = buf[7];
+    h.slipping = buf[8];
     return h;
   }
   bool in_contact() const { return !is_zero(normal); }
@@ -188,7 +193,10 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
     if constexpr (Damping) ft += (dashpot_weight * c.ct_factor * sqrt_mu) * ut_pred;
     const double ft_max = c.mus * fn_abs;
     const double ft_sq = norm2(ft);
-    if (ft_sq > ft_max * ft_max) {
+    const bool slip = ft_sq > ft_max * ft_max ||
+        (!update_history && history.slipping != 0.0 && !is_zero(spring));
+    if (update_history) history.slipping = slip ? 1.0 : 0.0;
+    if (slip) {
       // slip: the force sits on the Coulomb limit along S (along u_t for an empty spring)
       const double s_len = norm(spring);
       const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / std::sqrt(ft_sq)) * ft;
