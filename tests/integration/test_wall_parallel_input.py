@@ -714,11 +714,11 @@ BAD_CASES = [
     ("file_empty", fix("file empty.walls"), ["empty.walls", "no walls"]),
     ("file_stray_word_first", fix("file stray_start.walls"),
      ["stray_start.walls:1", "banana"]),
-    ("file_stray_word_in_block", fix("file stray_inside.walls"),
-     ["stray_inside.walls", "banana"]),
+    ("file_stray_word_in_block", fix("file stray_inside.walls"),  # the line of the word
+     ["stray_inside.walls:4", "banana"]),
     ("file_block_error", fix("file bad_block.walls"), ["bad_block.walls:6", "radius"]),
-    ("file_non_numeric", fix("file bad_value.walls"), ["bad_value.walls:1", "zero"]),
-    ("file_missing_value", fix("file short.walls"), ["short.walls:1", "orient"]),
+    ("file_non_numeric", fix("file bad_value.walls"), ["bad_value.walls:2", "zero"]),
+    ("file_missing_value", fix("file short.walls"), ["short.walls:3", "orient"]),
     # STL meshes
     ("stl_missing", fix("stl nosuch.stl"), ["nosuch.stl"]),
     ("stl_no_file", fix("stl"), ["stl"]),

@@ -109,6 +109,9 @@ TEST(WallSpec, ErrorsNameKeywordValueAndLine)
   const std::string bad = write_temp("bad.walls", "wall type plane\n\nwall type disk\nradius -1\n");
   EXPECT_FALSE(read_wall_file(bad, walls, error));
   EXPECT_NE(error.find("bad.walls:3: disk: radius must be > 0"), std::string::npos) << error;
+  const std::string deep = write_temp("deep.walls", "wall type plane\norigin 0 0 0\ncolour 3\n");
+  EXPECT_FALSE(read_wall_file(deep, walls, error));
+  EXPECT_NE(error.find("deep.walls:3: unknown wall keyword colour"), std::string::npos) << error;
   const std::string stray = write_temp("stray.walls", "radius 1\n");
   EXPECT_FALSE(read_wall_file(stray, walls, error));
   EXPECT_NE(error.find(":1: expected 'wall', found radius"), std::string::npos) << error;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -59,9 +60,14 @@ bool WallMotion::moves() const
   return !is_zero(velocity) || osc_ampl != 0.0 || ang_speed != 0.0;
 }
 
-std::string parse_wall(const std::vector<std::string> &words, WallSpec &out)
+namespace {
+
+// parse_wall's work; `where` follows the keyword being read
+std::string parse_wall_words(const std::vector<std::string> &words, WallSpec &out,
+                             std::size_t &where)
 {
   out = WallSpec();
+  where = 1;
   if (words.size() < 2 || words[0] != "type")
     return "a wall starts with 'type NAME' (plane, disk, rectangle, triangle, "
            "cylinder-infinite, cylinder-finite or shell)";
@@ -83,6 +89,7 @@ std::string parse_wall(const std::vector<std::string> &words, WallSpec &out)
   };
 
   while (k < words.size()) {
+    where = k;
     const std::string key = words[k++];
     double v[3];
     std::string problem;
@@ -128,13 +135,17 @@ std::string parse_wall(const std::vector<std::string> &words, WallSpec &out)
       }
     } else if (material_names().count(key)) {
       problem = numbers(key, 1, v);
-      if (problem.empty()) problem = out.material.set(material_names().at(key), v[0]);
+      if (problem.empty()) {
+        problem = out.material.set(material_names().at(key), v[0]);
+        if (!problem.empty()) problem = key + ": " + problem;
+      }
     } else {
       return "unknown wall keyword " + key;
     }
     if (!problem.empty()) return problem;
   }
 
+  where = 1;
   WallGeometry &g = out.geometry;
   if ((g.type == WallType::Rectangle || g.type == WallType::Triangle) && !has_orient) {
     const Vec3 n = cross(g.vertex1, g.vertex2);
@@ -148,8 +159,23 @@ std::string parse_wall(const std::vector<std::string> &words, WallSpec &out)
   return "";
 }
 
+}    // namespace
+
+std::string parse_wall(const std::vector<std::string> &words, WallSpec &out,
+                       std::size_t *bad_word)
+{
+  std::size_t where = 0;
+  const std::string problem = parse_wall_words(words, out, where);
+  if (bad_word) *bad_word = words.empty() ? 0 : std::min(where, words.size() - 1);
+  return problem;
+}
+
 bool read_wall_file(const std::string &path, std::vector<WallSpec> &walls, std::string &error)
 {
+  if (std::filesystem::is_directory(path)) {
+    error = "wall file " + path + " is a directory";
+    return false;
+  }
   std::ifstream in(path);
   if (!in) {
     error = "cannot open wall file " + path;
@@ -176,13 +202,15 @@ bool read_wall_file(const std::string &path, std::vector<WallSpec> &walls, std::
           words[k].first;
       return false;
     }
-    const int first_line = words[k].second;
+    const std::size_t first = ++k;
     std::vector<std::string> block;
-    for (k++; k < words.size() && words[k].first != "wall"; k++) block.push_back(words[k].first);
+    for (; k < words.size() && words[k].first != "wall"; k++) block.push_back(words[k].first);
     WallSpec spec;
-    const std::string problem = parse_wall(block, spec);
+    std::size_t bad = 0;
+    const std::string problem = parse_wall(block, spec, &bad);
     if (!problem.empty()) {
-      error = path + ":" + std::to_string(first_line) + ": " + problem;
+      const int line = block.empty() ? words[first - 1].second : words[first + bad].second;
+      error = path + ":" + std::to_string(line) + ": " + problem;
       return false;
     }
     walls.push_back(spec);

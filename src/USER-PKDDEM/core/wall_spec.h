@@ -36,8 +36,10 @@ struct WallSpec {
 // vertex1 vertex2 radius hole-radius length taper open-angle velocity osc-ampl osc-freq
 // osc-phase osc-vec ang-speed epsn epst k_n k_t mu_s mu_r mu_t color transparency), with
 // pair_coeff ssdem's material names (kn kt en et mus mur mut) accepted too. open-angle and
-// osc-phase are in degrees. Returns "" or what is wrong, naming the keyword and value.
-std::string parse_wall(const std::vector<std::string> &words, WallSpec &out);
+// osc-phase are in degrees. Returns "" or what is wrong, naming the keyword and value; then
+// `*bad_word`, if given, is the index of the word where the trouble is.
+std::string parse_wall(const std::vector<std::string> &words, WallSpec &out,
+                       std::size_t *bad_word = nullptr);
 
 // A wall file: blocks that each start with "wall", one keyword and its values a line (or any
 // layout: words are read in order); '#' starts a comment.
