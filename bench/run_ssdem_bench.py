@@ -231,7 +231,8 @@ def cpu_name():
 def lammps_version():
     try:
         out = subprocess.run([str(LMP), "-h"], capture_output=True, text=True).stdout
-        return out.splitlines()[1].strip()
+        # "Large-scale Atomic/Molecular ... - 22 Jul 2025 - Update 4": keep the version only
+        return "LAMMPS " + out.splitlines()[1].strip().split(" - ", 1)[1]
     except (OSError, IndexError):
         return "unknown"
 
