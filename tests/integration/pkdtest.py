@@ -48,6 +48,37 @@ class Run:
                 return line.strip()
         return None
 
+    def error_text(self):
+        """The first ERROR with the lines that continue it (up to its '(src/...)' tag), or None:
+        some LAMMPS messages list details on the lines after the ERROR line."""
+        lines = self.output.splitlines()
+        for k, line in enumerate(lines):
+            if "ERROR" in line:
+                out = [line.strip()]
+                for more in lines[k + 1:k + 8]:
+                    if "(src/" in out[-1]:
+                        break
+                    out.append(more.strip())
+                return " ".join(out)
+        return None
+
+
+def read_atoms(path):
+    """A custom dump of one snapshot (write_dump) -> {atom ID: {column: value}}."""
+    lines = Path(path).read_text().splitlines()
+    head = next(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    columns = lines[head].split()[2:]
+    atoms = {}
+    for line in lines[head + 1:]:
+        row = dict(zip(columns, (float(v) for v in line.split())))
+        atoms[int(row["id"])] = row
+    return atoms
+
+
+def crashed(returncode):
+    """Killed by a signal: negative under subprocess; 128 + signal when a launcher relays it."""
+    return returncode < 0 or returncode in (128 + 6, 128 + 9, 128 + 11, 128 + 7, 128 + 8)
+
 
 def damping_ratio(e):
     """zeta of a linear spring-dashpot with restitution e: C = 2 zeta sqrt(k mu) (S12 eq. 15)."""

@@ -176,26 +176,6 @@ def run_case(name, text, timeout=60, nprocs=1):
         return None, f"hung (no exit within {timeout} s)"
 
 
-def error_text(r):
-    """The first ERROR message with its continuation lines (LAMMPS ends a message with the
-    source location '(src/...)'), or None."""
-    lines = r.output.splitlines()
-    for k, line in enumerate(lines):
-        if "ERROR" in line:
-            out = [line.strip()]
-            for more in lines[k + 1:k + 8]:
-                if "(src/" in out[-1]:
-                    break
-                out.append(more.strip())
-            return " ".join(out)
-    return None
-
-
-def crashed(rc):
-    # killed by a signal: negative under subprocess; 128 + signal when a launcher relays it
-    return rc < 0 or rc in (128 + 6, 128 + 9, 128 + 11, 128 + 7, 128 + 8)
-
-
 def test_malformed_inputs_fail_with_message():
     assert len(CASES) >= 20
     problems = []
@@ -205,11 +185,11 @@ def test_malformed_inputs_fail_with_message():
         if hang:
             problems.append(f"{name}: {hang}")
             continue
-        msg = error_text(r)
+        msg = r.error_text()
         if r.returncode == 0:
             problems.append(f"{name}: accepted (returncode 0); expected an ERROR naming "
                             f"'{expected}'")
-        elif crashed(r.returncode):
+        elif pkdtest.crashed(r.returncode):
             problems.append(f"{name}: crashed (returncode {r.returncode})\n"
                             f"{r.output[-1500:]}")
         elif msg is None:

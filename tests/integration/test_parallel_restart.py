@@ -95,15 +95,7 @@ def deck(newton="on", mus=0.5, body="run {n}\n", n=N_STEPS, track=False):
     return d + DUMP.format(name="final")
 
 
-def read_dump(path):
-    lines = Path(path).read_text().splitlines()
-    head = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    out = {}
-    for l in lines[head + 1:]:
-        row = dict(zip(cols, (float(v) for v in l.split())))
-        out[int(row["id"])] = row
-    return out
+read_dump = pkdtest.read_atoms
 
 
 def max_diff(a, b, keys=("xu", "yu", "zu")):

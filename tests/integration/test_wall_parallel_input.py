@@ -42,16 +42,7 @@ def cached(key, fn):
     return _CACHE[key]
 
 
-def read_dump(path):
-    """write_dump custom file -> {id: dict of columns}."""
-    lines = Path(path).read_text().splitlines()
-    head = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    out = {}
-    for l in lines[head + 1:]:
-        row = dict(zip(cols, (float(v) for v in l.split())))
-        out[int(row["id"])] = row
-    return out
+read_dump = pkdtest.read_atoms
 
 
 def vec(row, a, b, c):
@@ -762,26 +753,6 @@ def run_bad(name, text, nprocs=1, timeout=60):
         return None, f"hung (no exit within {timeout} s)"
 
 
-def error_text(r):
-    """The first ERROR message with its continuation lines (a message ends with its source
-    location '(src/...)'), or None."""
-    lines = r.output.splitlines()
-    for k, line in enumerate(lines):
-        if "ERROR" in line:
-            out = [line.strip()]
-            for more in lines[k + 1:k + 8]:
-                if "(src/" in out[-1]:
-                    break
-                out.append(more.strip())
-            return " ".join(out)
-    return None
-
-
-def crashed(rc):
-    # killed by a signal: negative under subprocess; 128 + signal when a launcher relays it
-    return rc < 0 or rc in (128 + 6, 128 + 9, 128 + 11, 128 + 7, 128 + 8)
-
-
 def test_malformed_walls_fail_with_message():
     assert len(BAD_CASES) >= 15
     problems = []
@@ -791,11 +762,11 @@ def test_malformed_walls_fail_with_message():
         if hang:
             problems.append(f"{name}: {hang}")
             continue
-        msg = error_text(r)
+        msg = r.error_text()
         if r.returncode == 0:
             problems.append(f"{name}: accepted (returncode 0); expected an ERROR naming "
                             f"{expected}")
-        elif crashed(r.returncode):
+        elif pkdtest.crashed(r.returncode):
             problems.append(f"{name}: crashed (returncode {r.returncode})\n{r.output[-1500:]}")
         elif msg is None:
             problems.append(f"{name}: returncode {r.returncode} but no ERROR line\n"
@@ -835,7 +806,7 @@ def test_valid_controls_run():
                               "osc-phase 30 epsn 0.8 k_n 2e4 mu_s 0.3"])})):
         r, hang = run_bad(name, bad_deck(**changes))
         assert not hang, f"{name}: {hang}"
-        assert r.returncode == 0, f"{name}: valid input rejected: {error_text(r)}"
+        assert r.returncode == 0, f"{name}: valid input rejected: {r.error_text()}"
         notes.append(name)
     return "ran: " + ", ".join(notes)
 

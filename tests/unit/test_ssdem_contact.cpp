@@ -1,48 +1,16 @@
 #include "core/ssdem_contact.h"
+#include "kernel_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace pkddem;
+using namespace pkddem::testing;
 
 namespace {
 
 constexpr double kRoundoff = 1e-12;    // relative, for O(1)-conditioned expressions
-
-SsdemSphere sphere(Vec3 x, double radius, double mass, Vec3 v = {}, Vec3 omega = {})
-{
-  SsdemSphere s;
-  s.x = x;
-  s.v = v;
-  s.omega = omega;
-  s.v_pred = v;    // no prediction: the velocities are taken as those at the force's time
-  s.omega_pred = omega;
-  s.radius = radius;
-  s.mass = mass;
-  return s;
-}
-
-SsdemParams params(double kn, double en = 1.0, double et = 1.0, double mus = 0.0,
-                   double mur = 0.0, double mut = 0.0, double kt = -1.0)
-{
-  SsdemMaterial m;
-  m.kn = kn;
-  m.kt = kt < 0 ? 2.0 / 7.0 * kn : kt;
-  m.en = en;
-  m.et = et;
-  m.mus = mus;
-  m.mur = mur;
-  m.mut = mut;
-  return SsdemParams(m);
-}
-
-SsdemTerms all_terms()
-{
-  SsdemTerms t;
-  t.damping = t.friction = t.rolling = t.twisting = true;
-  return t;
-}
 
 }    // namespace
 

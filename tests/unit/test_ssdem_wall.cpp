@@ -1,53 +1,21 @@
 #include "core/ssdem_contact.h"
 #include "core/wall_geometry.h"
+#include "kernel_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace pkddem;
+using namespace pkddem::testing;
 
-namespace {
-
-SsdemSphere sphere(Vec3 x, double radius, double mass, Vec3 v = {}, Vec3 omega = {})
-{
-  SsdemSphere s;
-  s.x = x;
-  s.v = s.v_pred = v;
-  s.omega = s.omega_pred = omega;
-  s.radius = radius;
-  s.mass = mass;
-  return s;
-}
-
-SsdemParams material(double kn, double en, double et, double mus, double mur, double mut)
-{
-  SsdemMaterial m;
-  m.kn = kn;
-  m.kt = 2.0 / 7.0 * kn;
-  m.en = en;
-  m.et = et;
-  m.mus = mus;
-  m.mur = mur;
-  m.mut = mut;
-  return SsdemParams(m);
-}
-
-SsdemTerms all_terms()
-{
-  SsdemTerms t;
-  t.damping = t.friction = t.rolling = t.twisting = true;
-  return t;
-}
-
-}    // namespace
 
 TEST(SsdemWall, IsTheLimitOfAHugeHeavySphere)
 {
   // A plane is a sphere of infinite radius and mass: against one of radius 1e6 and mass 1e12
   // the lever arms, reduced radius and reduced mass differ by ~1e-6 relative, and so do the
   // forces and torques.
-  const auto prm = material(1e4, 0.6, 0.7, 0.4, 0.1, 0.1);
+  const auto prm = params(1e4, 0.6, 0.7, 0.4, 0.1, 0.1);
   const auto p = sphere({0, 0, 0.99}, 1.0, 2.0, {0.1, -0.2, -0.3}, {0.5, 1.0, -2.0});
   const double big = 1e6;
   const auto wall_ball = sphere({0, 0, -big}, big, 1e12);
@@ -74,7 +42,7 @@ TEST(SsdemWall, RestitutionAgainstAPlane)
   for (double en : {0.5, 0.8, 0.95}) {
     const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5;
     const double dt = contact_time(kn, en, m) / 50.0;
-    const auto prm = material(kn, en, 1.0, 0.0, 0.0, 0.0);
+    const auto prm = params(kn, en, 1.0, 0.0, 0.0, 0.0);
     SsdemTerms t;
     t.damping = true;
     WallGeometry plane;
@@ -107,7 +75,7 @@ TEST(SsdemWall, RestitutionAgainstAPlane)
 TEST(SsdemWall, AMovingWallDragsAndASpinningWallTwists)
 {
   // a sphere resting on a plate that moves along +x: friction on the sphere points along +x
-  const auto prm = material(1e4, 0.8, 0.8, 0.5, 0.0, 0.2);
+  const auto prm = params(1e4, 0.8, 0.8, 0.5, 0.0, 0.2);
   const auto p = sphere({0, 0, 0.99}, 1.0, 1.0);
   WallGeometry plane;
   WallContact touch;
