@@ -12,6 +12,7 @@ Writes flow.D<D>.dat (one per hole), beverloo.md (the table) and beverloo.png (t
 """
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -25,6 +26,7 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 LMP = os.path.join(HERE, "..", "..", "bin", "lmp")
 MPIRUN = os.path.join(HERE, "..", "..", ".venv", "bin", "mpirun")
+OUT = HERE    # where the runs and results go (--workdir)
 d, rho, g = 0.02, 1000.0, 9.81          # must match in.hopper
 RATIOS = [4.0, 4.75, 5.5, 6.25, 7.0]    # D/d
 S12_C, S12_K = 0.697, 2.32
@@ -40,14 +42,14 @@ def run(D, args):
            "-var", "Rd", str(args.Rd), "-var", "Hd", str(args.Hd), "-var", "kn", str(args.kn),
            "-log", f"log.D{D:.4f}", "-screen", "none"]
     t0 = time.time()
-    subprocess.run(cmd, cwd=HERE, check=True)
+    subprocess.run(cmd, cwd=OUT, check=True)
     return time.time() - t0
 
 
 def steady_rate(D):
     """Linear fit of outflow mass against time over the steady middle part of the discharge."""
-    path = os.path.join(HERE, f"flow.D{D:.4f}.dat")
-    with open(os.path.join(HERE, f"log.D{D:.4f}")) as f:
+    path = os.path.join(OUT, f"flow.D{D:.4f}.dat")
+    with open(os.path.join(OUT, f"log.D{D:.4f}")) as f:
         n0 = int(f.read().split("grains out in")[-2].split(" of ")[-1])
     t, m, n = np.loadtxt(path, unpack=True)
     # drop the start-up (the arch forms and the flow accelerates: first 0.3 s and first 5% of the
@@ -69,7 +71,14 @@ def main():
     ap.add_argument("--Rd", type=int, default=7, help="hopper radius in grain diameters")
     ap.add_argument("--Hd", type=int, default=36, help="hopper height in grain diameters")
     ap.add_argument("--kn", default="2.0e4", help="normal spring constant (N/m)")
+    ap.add_argument("--workdir", default=HERE,
+                    help="folder for the runs and results (in.hopper is copied there)")
     args = ap.parse_args()
+    global OUT
+    OUT = os.path.abspath(args.workdir)
+    if OUT != HERE:
+        os.makedirs(OUT, exist_ok=True)
+        shutil.copy(os.path.join(HERE, "in.hopper"), OUT)
     Ds = np.array(args.ratios) * d
     t_all = time.time()
     if not args.no_run:
@@ -106,7 +115,7 @@ def main():
     C_k = a_k ** 2.5 / (rho * np.sqrt(g))
     summary += f"  With k held at {S12_K}: C = {C_k:.3f}."
     table = "\n".join(lines) + "\n\n" + summary + "\n"
-    with open(os.path.join(HERE, "beverloo.md"), "w") as f:
+    with open(os.path.join(OUT, "beverloo.md"), "w") as f:
         f.write(table)
     print(table)
     print("residuals (W - fit)/fit:", " ".join(f"{e * 100:+.2f}%" for e in res))
@@ -121,14 +130,14 @@ def main():
     ax.legend()
     ax.set_title(f"hopper radius {args.Rd * d * 100:g} cm, grains d = {d * 100:g} cm")
     for D in Ds:
-        t, m, n = np.loadtxt(os.path.join(HERE, f"flow.D{D:.4f}.dat"), unpack=True)
+        t, m, n = np.loadtxt(os.path.join(OUT, f"flow.D{D:.4f}.dat"), unpack=True)
         bx.plot(t, m, label=f"D/d = {D / d:.2f}")
     bx.set_xlabel("time since the hole opened (s)")
     bx.set_ylabel("mass out (kg)")
     bx.legend()
     fig.suptitle("pkddem: hopper discharge and the Beverloo law")
     fig.tight_layout()
-    fig.savefig(os.path.join(HERE, "beverloo.png"), dpi=100)
+    fig.savefig(os.path.join(OUT, "beverloo.png"), dpi=100)
     print(f"beverloo.md, beverloo.png written; total {time.time() - t_all:.0f} s")
 
 
