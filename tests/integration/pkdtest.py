@@ -63,6 +63,35 @@ class Run:
         return None
 
 
+# Small 3-vector algebra on tuples, for checks written out by hand.
+def vec(row, a, b, c):
+    return (row[a], row[b], row[c])
+
+
+def sub(a, b):
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def add(a, b):
+    return tuple(x + y for x, y in zip(a, b))
+
+
+def scale(s, a):
+    return tuple(s * x for x in a)
+
+
+def dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def norm(a):
+    return math.sqrt(dot(a, a))
+
+
 def read_atoms(path):
     """A custom dump of one snapshot (write_dump) -> {atom ID: {column: value}}."""
     lines = Path(path).read_text().splitlines()

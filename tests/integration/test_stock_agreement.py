@@ -117,32 +117,7 @@ def block():
     return _BLOCK
 
 
-def vec(row, a, b, c):
-    return (row[a], row[b], row[c])
-
-
-def sub(a, b):
-    return tuple(x - y for x, y in zip(a, b))
-
-
-def add(a, b):
-    return tuple(x + y for x, y in zip(a, b))
-
-
-def scale(s, a):
-    return tuple(s * x for x in a)
-
-
-def dot(a, b):
-    return sum(x * y for x, y in zip(a, b))
-
-
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def norm(a):
-    return math.sqrt(dot(a, a))
+from pkdtest import add, cross, dot, norm, scale, sub, vec  # noqa: E402
 
 
 def max_rel_vec_error(ref, other, key):
