@@ -63,6 +63,26 @@ class Run:
         return None
 
 
+def malformed_input_problem(name, run, hang, expected):
+    """What is wrong with how a malformed deck failed, or None: it must exit non-zero, not by a
+    signal, with an ERROR naming each of `expected` (a word or a list of words). `run` and
+    `hang` are what running it gave: a Run, or None with a description of the hang."""
+    if hang:
+        return f"{name}: {hang}"
+    words = [expected] if isinstance(expected, str) else list(expected)
+    msg = run.error_text()
+    if run.returncode == 0:
+        return f"{name}: accepted (returncode 0); expected an ERROR naming {words}"
+    if crashed(run.returncode):
+        return f"{name}: crashed (returncode {run.returncode})\n{run.output[-1500:]}"
+    if msg is None:
+        return f"{name}: returncode {run.returncode} but no ERROR line\n{run.output[-1500:]}"
+    missing = [w for w in words if w.lower() not in msg.lower()]
+    if missing:
+        return f"{name}: ERROR line does not name {missing}: {msg}"
+    return None
+
+
 # Small 3-vector algebra on tuples, for checks written out by hand.
 def vec(row, a, b, c):
     return (row[a], row[b], row[c])

@@ -182,21 +182,9 @@ def test_malformed_inputs_fail_with_message():
     for nprocs, name, changes, expected in ([(1,) + c for c in CASES] +
                                             [(2,) + c for c in MPI_CASES]):
         r, hang = run_case(name, deck(**changes), nprocs=nprocs)
-        if hang:
-            problems.append(f"{name}: {hang}")
-            continue
-        msg = r.error_text()
-        if r.returncode == 0:
-            problems.append(f"{name}: accepted (returncode 0); expected an ERROR naming "
-                            f"'{expected}'")
-        elif pkdtest.crashed(r.returncode):
-            problems.append(f"{name}: crashed (returncode {r.returncode})\n"
-                            f"{r.output[-1500:]}")
-        elif msg is None:
-            problems.append(f"{name}: returncode {r.returncode} but no ERROR line\n"
-                            f"{r.output[-1500:]}")
-        elif expected.lower() not in msg.lower():
-            problems.append(f"{name}: ERROR line does not name '{expected}': {msg}")
+        problem = pkdtest.malformed_input_problem(name, r, hang, expected)
+        if problem:
+            problems.append(problem)
     if problems:
         raise AssertionError(f"{len(problems)} of {len(CASES) + len(MPI_CASES)} cases:\n" +
                              "\n".join(problems))

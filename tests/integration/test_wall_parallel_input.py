@@ -734,22 +734,9 @@ def test_malformed_walls_fail_with_message():
     for nprocs, name, changes, expected in ([(1,) + c for c in BAD_CASES] +
                                             [(2,) + c for c in BAD_MPI_CASES]):
         r, hang = run_bad(name, bad_deck(**changes), nprocs=nprocs)
-        if hang:
-            problems.append(f"{name}: {hang}")
-            continue
-        msg = r.error_text()
-        if r.returncode == 0:
-            problems.append(f"{name}: accepted (returncode 0); expected an ERROR naming "
-                            f"{expected}")
-        elif pkdtest.crashed(r.returncode):
-            problems.append(f"{name}: crashed (returncode {r.returncode})\n{r.output[-1500:]}")
-        elif msg is None:
-            problems.append(f"{name}: returncode {r.returncode} but no ERROR line\n"
-                            f"{r.output[-1500:]}")
-        else:
-            missing = [e for e in expected if e.lower() not in msg.lower()]
-            if missing:
-                problems.append(f"{name}: ERROR line does not name {missing}: {msg}")
+        problem = pkdtest.malformed_input_problem(name, r, hang, expected)
+        if problem:
+            problems.append(problem)
     if problems:
         raise AssertionError(f"{len(problems)} of {len(BAD_CASES) + len(BAD_MPI_CASES)} "
                              f"cases:\n" + "\n".join(problems))
