@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# First README command: install, build, and run the main example.
+# First README command: install, build, and run the main example: the hopper discharging
+# through five hole sizes, fitted to the Beverloo law (about 4 minutes on 2 cores).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/scripts/bootstrap.sh"
-cd "$ROOT/examples/settle"
-"$ROOT/bin/lmp" -in in.settle -log log.settle
-"$ROOT/.venv/bin/python" plot_settle.py
-echo "pkddem: example done; see examples/settle/settle.png and log.settle"
+cd "$ROOT/examples/hopper"
+"$ROOT/.venv/bin/python" run_beverloo.py
+echo "pkddem: example done; see examples/hopper/beverloo.png and beverloo.md"
