@@ -1,0 +1,456 @@
+#include "core/hsdem_drift.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+using namespace pkddem;
+
+namespace {
+
+HardSphere sphere(Vec3 x, double r, double m, Vec3 v = {}, Vec3 w = {})
+{
+  HardSphere s;
+  s.x = x;
+  s.v = v;
+  s.w = w;
+  s.r = r;
+  s.m = m;
+  return s;
+}
+
+std::vector<std::pair<int, int>> all_pairs(int n)
+{
+  std::vector<std::pair<int, int>> p;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) p.emplace_back(i, j);
+  return p;
+}
+
+std::vector<int64_t> tags_of(int n, int64_t first = 1)
+{
+  std::vector<int64_t> t(n);
+  for (int i = 0; i < n; ++i) t[i] = first + i;
+  return t;
+}
+
+WallSpec plane(Vec3 origin, Vec3 orient)
+{
+  WallSpec w;
+  w.geometry.type = WallType::Plane;
+  w.geometry.origin = origin;
+  w.geometry.orient = orient;
+  normalize_wall(w.geometry);
+  return w;
+}
+
+// the six faces of [0, L]^3
+std::vector<WallSpec> box(double L)
+{
+  return {plane({0, 0, 0}, {1, 0, 0}), plane({L, 0, 0}, {-1, 0, 0}),
+          plane({0, 0, 0}, {0, 1, 0}), plane({0, L, 0}, {0, -1, 0}),
+          plane({0, 0, 0}, {0, 0, 1}), plane({0, 0, L}, {0, 0, -1})};
+}
+
+double energy(const std::vector<HardSphere> &b, const std::vector<char> *dead = nullptr)
+{
+  double e = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (!dead || !(*dead)[i]) e += hsdem_kinetic_energy(b[i]);
+  return e;
+}
+
+// 6^3 sites of a box of side 1, 200 taken, random velocities and spins (seeded)
+std::vector<HardSphere> gas(int n, double r, unsigned seed)
+{
+  // uniform in [-1, 1) from the top 53 bits: the same numbers with any standard library
+  std::mt19937_64 rng(seed);
+  auto u = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1p-52 - 1.0; };
+  std::vector<HardSphere> b;
+  for (int k = 0; k < 216 && static_cast<int>(b.size()) < n; ++k) {
+    const Vec3 x{(k % 6 + 0.5) / 6.0, (k / 6 % 6 + 0.5) / 6.0, (k / 36 + 0.5) / 6.0};
+    const double m = 1.0 + 0.5 * (k % 3);    // unequal masses
+    b.push_back(sphere(x, r, m, {u(), u(), u()}, {10 * u(), 10 * u(), 10 * u()}));
+  }
+  return b;
+}
+
+bool same_bits(const std::vector<HardSphere> &a, const std::vector<HardSphere> &b)
+{
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double pa[9] = {a[i].x.x, a[i].x.y, a[i].x.z, a[i].v.x, a[i].v.y, a[i].v.z,
+                          a[i].w.x, a[i].w.y, a[i].w.z};
+    const double pb[9] = {b[i].x.x, b[i].x.y, b[i].x.z, b[i].v.x, b[i].v.y, b[i].v.z,
+                          b[i].w.x, b[i].w.y, b[i].w.z};
+    if (std::memcmp(pa, pb, sizeof pa) != 0) return false;
+  }
+  return true;
+}
+
+double worst_overlap(const std::vector<HardSphere> &b, const std::vector<WallSpec> &walls)
+{
+  double worst = -1e300;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    for (std::size_t j = i + 1; j < b.size(); ++j)
+      worst = std::max(worst, b[i].r + b[j].r - norm(b[j].x - b[i].x));
+    for (const WallSpec &w : walls) worst = std::max(worst, b[i].r - wall_distance(w.geometry, b[i].x));
+  }
+  return worst;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}    // namespace
+
+TEST(HsdemDrift, NewtonsCradle)
+{
+  // five equal spheres touching in a row (exact binary positions), the first moving in
+  std::vector<HardSphere> b;
+  for (int k = 0; k < 5; ++k) b.push_back(sphere({2.0 * k, 0, 0}, 1.0, 1.0));
+  b[0].v = {1.0, 0, 0};
+  HsdemDrift d;
+  ASSERT_TRUE(d.begin(0.5, b, tags_of(5), {}, all_pairs(5), nullptr, 0.0));
+  ASSERT_TRUE(d.run_all());
+  const auto &f = d.finish();
+  EXPECT_EQ(d.counts().collisions, 4);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(norm(f[k].v), 0.0, 1e-12) << k;
+  EXPECT_NEAR(f[4].v.x, 1.0, 1e-12);
+  EXPECT_NEAR(f[4].x.x, 8.5, 1e-12);
+  EXPECT_NEAR(f[0].x.x, 0.0, 1e-12);
+}
+
+TEST(HsdemDrift, HeadOnPairCollidesAtThePredictedTime)
+{
+  // gap 1 closing at 2: contact at t = 0.5, then elastic equal masses swap velocities
+  std::vector<HardSphere> b = {sphere({0, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                               sphere({3, 0, 0}, 1.0, 1.0, {-1, 0, 0})};
+  HsdemDrift d;
+  ASSERT_TRUE(d.begin(1.0, b, tags_of(2), {}, all_pairs(2), nullptr, 0.0));
+  HsdemEvent ev;
+  ASSERT_TRUE(d.next_event(false, ev));
+  EXPECT_DOUBLE_EQ(ev.t, 0.5);
+  EXPECT_FALSE(d.next_event(true, ev));    // nothing shared: no boundary events
+  EXPECT_FALSE(d.process_interior_before(std::numeric_limits<double>::infinity()));
+  const auto &f = d.finish();
+  EXPECT_DOUBLE_EQ(f[0].x.x, 0.0);    // 0.5 in, 0.5 back
+  EXPECT_DOUBLE_EQ(f[1].x.x, 3.0);
+  EXPECT_DOUBLE_EQ(f[0].v.x, -1.0);
+}
+
+TEST(HsdemDrift, WallBounceOffStaticAndMovingPlanes)
+{
+  const std::vector<WallSpec> floor = {plane({0, 0, 0}, {0, 0, 1})};
+  HsdemDrift::Options o;
+  o.e = {0.5, 1.0};
+  // falling at 2 from 1 above contact: hits at t = 0.5, leaves at 1, 0.5 up at t = 1
+  {
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, {sphere({0, 0, 2}, 1.0, 1.0, {1, 0, -2})}, {}, {}, {}, &floor, 0.0));
+    ASSERT_TRUE(d.run_all());
+    const auto &f = d.finish();
+    EXPECT_EQ(d.counts().wall_collisions, 1);
+    EXPECT_NEAR(f[0].v.z, 1.0, 1e-15);
+    EXPECT_NEAR(f[0].x.z, 1.5, 1e-15);
+    EXPECT_NEAR(f[0].x.x, 1.0, 1e-15);
+  }
+  // receding from the wall: never
+  {
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(10.0, {sphere({0, 0, 1}, 1.0, 1.0, {0, 0, 0.1})}, {}, {}, {}, &floor, 0.0));
+    HsdemEvent ev;
+    EXPECT_FALSE(d.next_event(false, ev));
+    ASSERT_TRUE(d.run_all());
+    EXPECT_EQ(d.counts().wall_collisions, 0);
+  }
+  // a floor rising at 1, from z = -1 at absolute time 0 (t_wall0 = 1 puts it at 0 now),
+  // catches a sphere at rest 1 above contact at t = 1: leaves at (1 + en) 1 = 1.5
+  {
+    std::vector<WallSpec> lift = {plane({0, 0, -1}, {0, 0, 1})};
+    lift[0].motion.velocity = {0, 0, 1};
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(2.0, {sphere({0, 0, 2}, 1.0, 1.0)}, {}, {}, {}, &lift, 1.0));
+    HsdemEvent ev;
+    ASSERT_TRUE(d.next_event(false, ev));
+    EXPECT_NEAR(ev.t, 1.0, 1e-15);
+    ASSERT_TRUE(d.run_all());
+    const auto &f = d.finish();
+    EXPECT_NEAR(f[0].v.z, 1.5, 1e-15);
+    EXPECT_NEAR(f[0].x.z, 3.5, 1e-14);
+  }
+}
+
+TEST(HsdemDrift, WallBounceOffAnOscillatingPlane)
+{
+  // z_wall = A sin(2 pi f t): a sphere at rest with its bottom at A/2 is hit at 2 pi f t = pi/6
+  // by the wall moving at A 2 pi f cos(pi/6); found by wall_first_contact to wall_tolerance
+  const double A = 0.1, f = 1.0, R = 0.5;
+  std::vector<WallSpec> w = {plane({0, 0, 0}, {0, 0, 1})};
+  w[0].motion.osc_ampl = A;
+  w[0].motion.osc_freq = f;
+  HsdemDrift::Options o;
+  o.e = {1.0, 1.0};
+  HsdemDrift d(o);
+  ASSERT_TRUE(d.begin(0.2, {sphere({0, 0, R + 0.5 * A}, R, 1.0)}, {}, {}, {}, &w, 0.0));
+  HsdemEvent ev;
+  ASSERT_TRUE(d.next_event(false, ev));
+  const double t_hit = 1.0 / 12.0, w_speed = A * 2.0 * M_PI * f * std::cos(M_PI / 6.0);
+  // contact is found within wall_tolerance R = 5e-11 of the gap, met at about w_speed
+  EXPECT_NEAR(ev.t, t_hit, 1e-9);
+  ASSERT_TRUE(d.run_all());
+  EXPECT_EQ(d.counts().wall_collisions, 1);    // the wall decelerates: no second hit
+  EXPECT_NEAR(d.body(0).v.z, 2.0 * w_speed, 1e-8);
+}
+
+TEST(HsdemDrift, MergeKeepsTheLowerTagAndConserves)
+{
+  std::vector<HardSphere> b = {sphere({3, 0, 0}, 1.0, 2.0, {-1, 0.1, 0}, {0, 0, 1}),
+                               sphere({0, 0.5, 0}, 1.0, 1.0, {1, 0, 0})};
+  HsdemDrift::Options o;
+  o.outcome = kHsdemMerge;
+  HsdemDrift d(o);
+  // tags: body 1 has the lower tag, so it survives at index 1
+  ASSERT_TRUE(d.begin(2.0, b, {20, 10}, {}, all_pairs(2), nullptr, 0.0));
+  ASSERT_TRUE(d.run_all());
+  const auto &f = d.finish();
+  EXPECT_EQ(d.counts().merges, 1);
+  EXPECT_FALSE(d.dead()[1]);
+  EXPECT_TRUE(d.dead()[0]);
+  EXPECT_EQ(f[1].m, 3.0);
+  const Vec3 P0 = b[0].m * b[0].v + b[1].m * b[1].v;
+  EXPECT_NEAR(norm(f[1].m * f[1].v - P0), 0.0, 1e-14);
+}
+
+TEST(HsdemDrift, MergeEscapeBouncesFastPairs)
+{
+  std::vector<HardSphere> b = {sphere({0, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                               sphere({3, 0, 0}, 1.0, 1.0, {-1, 0, 0})};
+  HsdemDrift::Options o;
+  o.outcome = kHsdemMergeEscape;
+  o.G = 1.0;    // v_esc = sqrt(2): impact at 2 escapes
+  HsdemDrift d(o);
+  ASSERT_TRUE(d.begin(1.0, b, tags_of(2), {}, all_pairs(2), nullptr, 0.0));
+  ASSERT_TRUE(d.run_all());
+  EXPECT_EQ(d.counts().merges, 0);
+  EXPECT_EQ(d.counts().collisions, 1);
+  o.G = 4.0;    // v_esc = 2 sqrt(2): merges
+  HsdemDrift d2(o);
+  ASSERT_TRUE(d2.begin(1.0, b, tags_of(2), {}, all_pairs(2), nullptr, 0.0));
+  ASSERT_TRUE(d2.run_all());
+  EXPECT_EQ(d2.counts().merges, 1);
+}
+
+TEST(HsdemDrift, OverlapsAtTheStartOfTheDrift)
+{
+  // overlapping by 0.5 and approaching
+  const std::vector<HardSphere> b = {sphere({0, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                                     sphere({1.5, 0, 0}, 1.0, 3.0, {-1, 0, 0})};
+  HsdemDrift::Options o;
+  {    // error: reported with both tags and the depth, nothing processed
+    HsdemDrift d(o);
+    EXPECT_FALSE(d.begin(1.0, b, {7, 42}, {}, all_pairs(2), nullptr, 0.0));
+    ASSERT_EQ(d.overlaps().size(), 1u);
+    EXPECT_EQ(d.overlaps()[0].tag_i, 7);
+    EXPECT_EQ(d.overlaps()[0].tag_j, 42);
+    EXPECT_DOUBLE_EQ(d.overlaps()[0].depth, 0.5);
+    EXPECT_TRUE(d.failed());
+    EXPECT_NE(d.error().find("7 and 42"), std::string::npos) << d.error();
+    EXPECT_FALSE(d.run_all());
+  }
+  {    // ignore: they pass through each other
+    o.overlap = kHsdemOverlapIgnore;
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, b, {7, 42}, {}, all_pairs(2), nullptr, 0.0));
+    ASSERT_TRUE(d.run_all());
+    EXPECT_EQ(d.counts().collisions, 0);
+    EXPECT_EQ(d.counts().overlaps, 1);
+  }
+  {    // repel: resolved at once as if touching
+    o.overlap = kHsdemOverlapRepel;
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, b, {7, 42}, {}, all_pairs(2), nullptr, 0.0));
+    HsdemEvent ev;
+    ASSERT_TRUE(d.next_event(false, ev));
+    EXPECT_EQ(ev.t, 0.0);
+    ASSERT_TRUE(d.run_all());
+    EXPECT_EQ(d.counts().collisions, 1);
+    EXPECT_LT(d.body(0).v.x, 0.0);
+  }
+  {    // adjust: moved apart to touching (centre of mass kept), then a collision at t = 0
+    o.overlap = kHsdemOverlapAdjust;
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, b, {7, 42}, {}, all_pairs(2), nullptr, 0.0));
+    EXPECT_NEAR(norm(d.body(1).x - d.body(0).x), 2.0, 1e-15);
+    EXPECT_NEAR(d.body(0).x.x + 3.0 * d.body(1).x.x, 4.5, 1e-15);
+    ASSERT_TRUE(d.run_all());
+    EXPECT_EQ(d.counts().collisions, 1);
+  }
+  {    // a body in a wall, adjusted out along the normal
+    const std::vector<WallSpec> floor = {plane({0, 0, 0}, {0, 0, 1})};
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, {sphere({0, 0, 0.25}, 1.0, 1.0)}, {}, {}, {}, &floor, 0.0));
+    EXPECT_EQ(d.overlaps().at(0).wall, 0);
+    EXPECT_NEAR(d.overlaps()[0].depth, 0.75, 1e-15);
+    EXPECT_NEAR(d.body(0).x.z, 1.0, 1e-15);
+  }
+}
+
+TEST(HsdemDrift, InelasticCollapseTerminatesWithoutGainingEnergy)
+{
+  // a sphere squeezed between two others closing on it; en = 0.1 and en = 0.01 (below the
+  // 1-D three-body collapse threshold 7 - 4 sqrt(3) ~ 0.072: infinitely many collisions in
+  // finite time without the guard)
+  for (double en : {0.1, 0.01}) {
+    std::vector<HardSphere> b = {sphere({-2.5, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                                 sphere({0, 0, 0}, 1.0, 1.0),
+                                 sphere({2.2, 0, 0}, 1.0, 1.0, {-1, 0, 0})};
+    HsdemDrift::Options o;
+    o.e = {en, 1.0};
+    o.max_pair_collisions_per_drift = en > 0.05 ? 2 : 64;    // 6 collisions at 0.1
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(5.0, b, tags_of(3), {}, all_pairs(3), nullptr, 0.0));
+    ASSERT_TRUE(d.run_all()) << d.error();
+    const auto &f = d.finish();
+    EXPECT_GT(d.counts().collapse_events, 0) << "en " << en;
+    EXPECT_LE(energy(f), energy(b) * (1.0 + 1e-14)) << "en " << en;    // round-off margin
+    EXPECT_LT(worst_overlap(f, {}), 1e-12) << "en " << en;
+  }
+}
+
+TEST(HsdemDrift, EventCapStopsARunawayWithAnError)
+{
+  std::vector<HardSphere> b = {sphere({-2.5, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                               sphere({0, 0, 0}, 1.0, 1.0),
+                               sphere({2.2, 0, 0}, 1.0, 1.0, {-1, 0, 0})};
+  HsdemDrift::Options o;
+  o.e = {0.01, 1.0};
+  o.max_pair_collisions_per_drift = 1000000;    // guard off
+  o.max_events_per_drift = 500;
+  HsdemDrift d(o);
+  ASSERT_TRUE(d.begin(5.0, b, tags_of(3), {}, all_pairs(3), nullptr, 0.0));
+  EXPECT_FALSE(d.run_all());
+  EXPECT_TRUE(d.failed());
+  EXPECT_NE(d.error().find("500 events"), std::string::npos) << d.error();
+  HsdemEvent ev;
+  EXPECT_FALSE(d.next_event(false, ev));
+}
+
+TEST(HsdemDrift, ElasticGasInABoxConservesEnergy)
+{
+  const int n = 200;
+  const double r = 0.05;
+  const std::vector<WallSpec> walls = box(1.0);
+  std::vector<HardSphere> b = gas(n, r, 12345);
+  HsdemDrift::Options o;
+  o.e = {1.0, -1.0};    // elastic and perfectly rough: spins exchange energy too
+  const double E0 = energy(b);
+  long collisions = 0, wall_collisions = 0;
+  for (int step = 0; step < 4; ++step) {    // four drifts, as a run of steps would
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(0.5, b, tags_of(n), {}, all_pairs(n), &walls, 0.5 * step)) << d.error();
+    ASSERT_TRUE(d.run_all()) << d.error();
+    b = d.finish();
+    collisions += d.counts().collisions;
+    wall_collisions += d.counts().wall_collisions;
+    EXPECT_EQ(d.counts().collapse_events, 0);
+  }
+  EXPECT_GT(collisions, 1000);
+  EXPECT_GT(wall_collisions, 100);
+  // each collision rounds at ~1e-16 relative; thousands of them random-walk far below 1e-12
+  EXPECT_NEAR(energy(b), E0, 1e-12 * E0);
+  EXPECT_LT(worst_overlap(b, walls), 1e-12);    // touching to round-off at most
+}
+
+TEST(HsdemDrift, GroupingIntoInteriorAndBoundaryGivesIdenticalBits)
+{
+  const int n = 200;
+  const std::vector<WallSpec> walls = box(1.0);
+  const std::vector<HardSphere> b = gas(n, 0.05, 777);
+  HsdemDrift::Options o;
+  o.e = {0.7, 0.3};
+  const auto pairs = all_pairs(n);
+  // (a) one class, all events in time order
+  HsdemDrift a(o);
+  ASSERT_TRUE(a.begin(0.5, b, tags_of(n, 100), {}, pairs, &walls, 0.0));
+  ASSERT_TRUE(a.run_all());
+  const std::vector<HardSphere> fa = a.finish();
+  EXPECT_GT(a.counts().collisions, 200);
+  // (b) the slab x < 0.25 shared, driven as an adapter would
+  std::vector<char> shared(n);
+  for (int i = 0; i < n; ++i) shared[i] = b[i].x.x < 0.25;
+  for (bool by_event : {true, false}) {
+    HsdemDrift g(o);
+    ASSERT_TRUE(g.begin(0.5, b, tags_of(n, 100), shared, pairs, &walls, 0.0));
+    long boundary_events = 0, restarts = 0;
+    for (;;) {
+      HsdemEvent ev;
+      const bool has_boundary = g.next_event(true, ev);
+      const bool stopped = !has_boundary ? g.process_interior_before(kInf)
+                           : by_event    ? g.process_interior_before(ev)
+                                         : g.process_interior_before(ev.t);
+      if (stopped) {    // an interior event made an earlier boundary event: look again
+        ++restarts;
+        continue;
+      }
+      if (!has_boundary) break;
+      g.execute(ev);
+      ++boundary_events;
+    }
+    EXPECT_FALSE(g.failed());
+    EXPECT_GT(boundary_events, 100);
+    EXPECT_GT(restarts, 0);
+    const std::vector<HardSphere> fb = g.finish();
+    EXPECT_EQ(g.counts().collisions, a.counts().collisions);
+    EXPECT_EQ(g.counts().wall_collisions, a.counts().wall_collisions);
+    EXPECT_TRUE(same_bits(fa, fb)) << (by_event ? "event limit" : "time limit");
+  }
+}
+
+TEST(HsdemDrift, SetBodyRepredictsFromTheReceivedState)
+{
+  // two approaching bodies; body 1's state is overwritten (as from another rank) at t = 0.25
+  std::vector<HardSphere> b = {sphere({0, 0, 0}, 1.0, 1.0, {1, 0, 0}),
+                               sphere({10, 0, 0}, 1.0, 1.0, {0, 0, 0})};
+  HsdemDrift d;
+  ASSERT_TRUE(d.begin(10.0, b, tags_of(2), {0, 1}, all_pairs(2), nullptr, 0.0));
+  HsdemEvent ev;
+  ASSERT_TRUE(d.next_event(true, ev));
+  EXPECT_DOUBLE_EQ(ev.t, 8.0);
+  d.set_body(1, sphere({4.25, 0, 0}, 1.0, 1.0, {-1, 0, 0}), 0.25);
+  ASSERT_TRUE(d.next_event(true, ev));
+  // body 0 at 0.25 is at 0.25: gap 2 closing at 2
+  EXPECT_DOUBLE_EQ(ev.t, 1.25);
+  EXPECT_EQ(d.body_time(1), 0.25);
+  d.kill_body(1);    // merged away elsewhere: no events left
+  EXPECT_FALSE(d.next_event(true, ev));
+  EXPECT_TRUE(d.dead()[1]);
+}
+
+TEST(HsdemDrift, InteriorEventThatMakesAnEarlierBoundaryEventStops)
+{
+  // A (interior) hits B (interior) at t = 1; B then heads for C (shared) and would meet it at
+  // t = 2, before the pending boundary event of the shared pair D, E at t = 3
+  std::vector<HardSphere> b = {sphere({-3, 0, 0}, 1.0, 1.0, {1, 0, 0}),    // A
+                               sphere({0, 0, 0}, 1.0, 1.0),                  // B
+                               sphere({3, 0, 0}, 1.0, 1.0),                  // C
+                               sphere({0, 10, 0}, 1.0, 1.0, {0, 1, 0}),      // D
+                               sphere({0, 18, 0}, 1.0, 1.0, {0, -1, 0})};    // E
+  HsdemDrift d;
+  ASSERT_TRUE(d.begin(10.0, b, tags_of(5), {0, 0, 1, 1, 1}, all_pairs(5), nullptr, 0.0));
+  HsdemEvent de;
+  ASSERT_TRUE(d.next_event(true, de));
+  EXPECT_DOUBLE_EQ(de.t, 3.0);
+  EXPECT_TRUE(d.process_interior_before(de));
+  HsdemEvent bc;
+  ASSERT_TRUE(d.next_event(true, bc));
+  EXPECT_DOUBLE_EQ(bc.t, 2.0);
+  EXPECT_EQ(std::min(bc.i, bc.j), 1);
+  EXPECT_EQ(std::max(bc.i, bc.j), 2);
+  EXPECT_FALSE(d.process_interior_before(bc));    // nothing interior left before it
+  EXPECT_EQ(d.execute(bc).size(), 2u);
+  EXPECT_EQ(d.counts().collisions, 2);
+}
