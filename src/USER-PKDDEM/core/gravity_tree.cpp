@@ -1,0 +1,783 @@
+#include "gravity_tree.h"
+
+#include "gravity_ewald.h"
+#include "multipole.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+// The interaction kernels are compiled three times by GCC on x86-64 Linux: for the baseline (SSE2) and
+// for x86-64-v3 (AVX2 + FMA) and x86-64-v4 (AVX-512), the one picked at load time.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define PKDDEM_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define PKDDEM_KERNEL
+#endif
+#define PKDDEM_INLINE inline __attribute__((always_inline))
+
+namespace pkddem {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Added to r^2 before 1/sqrt so a zero distance (self pair, padding) gives a finite value that
+// a mask then discards; far below any physical r^2.
+constexpr double kTiny = 1e-300;
+// Spline kernel at r = 0: potential -(7/5) m / eps.
+constexpr double kSplineSelf = 1.4;
+
+double now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+struct Targets {
+  int n = 0;
+  std::vector<double> x, y, z, eps, ax, ay, az, pot;
+  void resize(int size)
+  {
+    for (auto *v : {&x, &y, &z, &eps, &ax, &ay, &az, &pot}) v->assign(size, 0.0);
+  }
+};
+
+struct Sources {
+  std::vector<double> x, y, z, m, eps;
+  void clear()
+  {
+    for (auto *v : {&x, &y, &z, &m, &eps}) v->clear();
+  }
+  void add(double xs, double ys, double zs, double ms, double es)
+  {
+    x.push_back(xs);
+    y.push_back(ys);
+    z.push_back(zs);
+    m.push_back(ms);
+    eps.push_back(es);
+  }
+  int size() const { return static_cast<int>(x.size()); }
+};
+
+struct Cells {
+  std::vector<double> x, y, z;
+  std::vector<const double *> field;
+  void clear()
+  {
+    x.clear();
+    y.clear();
+    z.clear();
+    field.clear();
+  }
+  void add(double cx, double cy, double cz, const double *f)
+  {
+    x.push_back(cx);
+    y.push_back(cy);
+    z.push_back(cz);
+    field.push_back(f);
+  }
+  int size() const { return static_cast<int>(x.size()); }
+};
+
+// The kernels take one target at a time and vectorise over the interaction list, summing in
+// vector lanes ("omp simd reduction", honoured through -fopenmp-simd without OpenMP).
+#define PKDDEM_PRAGMA(x) _Pragma(#x)
+#define PKDDEM_SIMD_SUM PKDDEM_PRAGMA(omp simd reduction(+ : sax, say, saz, spot))
+
+// ---- particle-particle kernels: d = source - target ----
+
+PKDDEM_KERNEL void pp_newton(int nt, const double *tx, const double *ty, const double *tz,
+                             const double *, double *ax, double *ay, double *az, double *pot,
+                             int ns, const double *__restrict sx, const double *__restrict sy,
+                             const double *__restrict sz, const double *__restrict sm,
+                             const double *)
+{
+  for (int i = 0; i < nt; i++) {
+    const double X = tx[i], Y = ty[i], Z = tz[i];
+    double sax = 0.0, say = 0.0, saz = 0.0, spot = 0.0;
+    PKDDEM_SIMD_SUM
+    for (int j = 0; j < ns; j++) {
+      const double dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      const double ir = 1.0 / std::sqrt(r2 + kTiny);
+      const double w = r2 > 0.0 ? sm[j] : 0.0;    // self pair: nothing
+      const double mir = w * ir;
+      const double mir3 = mir * ir * ir;
+      sax += dx * mir3;
+      say += dy * mir3;
+      saz += dz * mir3;
+      spot -= mir;
+    }
+    ax[i] += sax;
+    ay[i] += say;
+    az[i] += saz;
+    pot[i] += spot;
+  }
+}
+
+PKDDEM_KERNEL void pp_plummer(int nt, const double *tx, const double *ty, const double *tz,
+                              const double *te, double *ax, double *ay, double *az, double *pot,
+                              int ns, const double *__restrict sx, const double *__restrict sy,
+                              const double *__restrict sz, const double *__restrict sm,
+                              const double *__restrict se)
+{
+  for (int i = 0; i < nt; i++) {
+    const double X = tx[i], Y = ty[i], Z = tz[i], E = te[i];
+    double sax = 0.0, say = 0.0, saz = 0.0, spot = 0.0;
+    PKDDEM_SIMD_SUM
+    for (int j = 0; j < ns; j++) {
+      const double dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
+      const double h = 0.5 * (E + se[j]);
+      const double s = dx * dx + dy * dy + dz * dz + h * h;
+      const double is = 1.0 / std::sqrt(s + kTiny);
+      const double w = s > 0.0 ? sm[j] : 0.0;    // unsoftened self pair: nothing
+      const double mis = w * is;
+      const double mis3 = mis * is * is;
+      sax += dx * mis3;
+      say += dy * mis3;
+      saz += dz * mis3;
+      spot -= mis;
+    }
+    ax[i] += sax;
+    ay[i] += say;
+    az[i] += saz;
+    pot[i] += spot;
+  }
+}
+
+// Hernquist & Katz 1989 (Monaghan) spline with h = eps_ij, u = r / h: Newtonian for u >= 2.
+PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const double *tz,
+                             const double *te, double *ax, double *ay, double *az, double *pot,
+                             int ns, const double *__restrict sx, const double *__restrict sy,
+                             const double *__restrict sz, const double *__restrict sm,
+                             const double *__restrict se)
+{
+  for (int i = 0; i < nt; i++) {
+    const double X = tx[i], Y = ty[i], Z = tz[i], E = te[i];
+    double sax = 0.0, say = 0.0, saz = 0.0, spot = 0.0;
+    PKDDEM_SIMD_SUM
+    for (int j = 0; j < ns; j++) {
+      const double dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
+      const double h = 0.5 * (E + se[j]);
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      const double ir = 1.0 / std::sqrt(r2 + kTiny);
+      const double r = r2 * ir;
+      const double ih = 1.0 / (h + kTiny);
+      const double u = r * ih, u2 = u * u, u3 = u2 * u;
+      const double ih3 = ih * ih * ih, ir3 = ir * ir * ir;
+      // 0 <= u < 1
+      const double p_in = ih * (2.0 / 3.0 * u2 - 0.3 * u2 * u2 + 0.1 * u2 * u3 - 1.4);
+      const double f_in = ih3 * (4.0 / 3.0 - 1.2 * u2 + 0.5 * u3);
+      // 1 <= u < 2
+      const double p_mid =
+          ih * (4.0 / 3.0 * u2 - u3 + 0.3 * u2 * u2 - u2 * u3 / 30.0 - 1.6) + ir / 15.0;
+      const double f_mid =
+          ir3 * (-1.0 / 15.0 + 8.0 / 3.0 * u3 - 3.0 * u2 * u2 + 1.2 * u2 * u3 - u3 * u3 / 6.0);
+      const bool newtonian = r2 >= 4.0 * h * h;
+      const bool inner = u < 1.0;
+      const double p = newtonian ? -ir : (inner ? p_in : p_mid);
+      const double f = newtonian ? ir3 : (inner ? f_in : f_mid);
+      const double w = r2 > 0.0 || h > 0.0 ? sm[j] : 0.0;    // unsoftened self pair: nothing
+      sax += dx * (w * f);
+      say += dy * (w * f);
+      saz += dz * (w * f);
+      spot += w * p;
+    }
+    ax[i] += sax;
+    ay[i] += say;
+    az[i] += saz;
+    pot[i] += spot;
+  }
+}
+
+// ---- particle-cell kernel: r = target - centre; see multipole.h for the field ----
+
+// The c-list is evaluated kBlock cells at a time, its field coefficients packed as
+// coef[j * kBlock + k] (a fixed stride, and a block that stays in L1 for all the targets).
+constexpr int kBlock = 64;
+
+template <int Order, bool SoftMonopole>
+PKDDEM_INLINE void pc_body(int nt, const double *tx, const double *ty, const double *tz,
+                           const double *te, double *ax, double *ay, double *az, double *pot,
+                           int nc, const double *__restrict cx, const double *__restrict cy,
+                           const double *__restrict cz, const double *__restrict coef)
+{
+#define F(j) coef[(j) * kBlock + k]
+  for (int i = 0; i < nt; i++) {
+    const double X = tx[i], Y = ty[i], Z = tz[i], E2 = te[i] * te[i];
+    double sax = 0.0, say = 0.0, saz = 0.0, spot = 0.0;
+    PKDDEM_SIMD_SUM
+    for (int k = 0; k < nc; k++) {
+      const double x = X - cx[k], y = Y - cy[k], z = Z - cz[k];
+      const double r2 = x * x + y * y + z * z;
+      const double ir = 1.0 / std::sqrt(r2);
+      const double ir2 = ir * ir;
+      double phi, radial;    // potential sum, coefficient of (x, y, z) in the acceleration
+      double gx = 0.0, gy = 0.0, gz = 0.0;
+      if constexpr (SoftMonopole) {
+        const double is = 1.0 / std::sqrt(r2 + E2);
+        phi = F(0) * is;
+        radial = F(0) * is * is * is;
+      } else {
+        (void)E2;
+        phi = F(0) * ir;
+        radial = F(0) * ir * ir2;
+      }
+      if constexpr (Order >= 2) {
+        const double d2 = ir * ir2 * ir2, d3 = d2 * ir2;
+        const double g2x = 2.0 * F(4) * x + F(5) * y + F(6) * z;
+        const double g2y = F(5) * x + 2.0 * F(7) * y + F(8) * z;
+        const double g2z = F(6) * x + F(8) * y + 2.0 * F(9) * z;
+        const double s2 = 0.5 * (x * g2x + y * g2y + z * g2z);
+        phi += s2 * d2;
+        radial += 5.0 * s2 * d3;
+        gx += g2x * d2;
+        gy += g2y * d2;
+        gz += g2z * d2;
+        if constexpr (Order >= 3) {
+          const double d4 = d3 * ir2;
+          const double xx = x * x, xy = x * y, xz = x * z, yy = y * y, yz = y * z, zz = z * z;
+          const double g3x = 3.0 * F(10) * xx + 2.0 * F(11) * xy + 2.0 * F(12) * xz +
+              F(13) * yy + F(14) * yz + F(15) * zz;
+          const double g3y = F(11) * xx + 2.0 * F(13) * xy + F(14) * xz + 3.0 * F(16) * yy +
+              2.0 * F(17) * yz + F(18) * zz;
+          const double g3z = F(12) * xx + F(14) * xy + 2.0 * F(15) * xz + F(17) * yy +
+              2.0 * F(18) * yz + 3.0 * F(19) * zz;
+          const double s3 = (x * g3x + y * g3y + z * g3z) * (1.0 / 3.0);
+          phi += s3 * d3;
+          radial += 7.0 * s3 * d4;
+          gx += g3x * d3;
+          gy += g3y * d3;
+          gz += g3z * d3;
+          if constexpr (Order >= 4) {
+            const double d5 = d4 * ir2;
+            const double xxx = xx * x, xxy = xx * y, xxz = xx * z, xyy = xy * y, xyz = xy * z,
+                         xzz = xz * z, yyy = yy * y, yyz = yy * z, yzz = yz * z, zzz = zz * z;
+            const double g4x = 4.0 * F(20) * xxx + 3.0 * F(21) * xxy + 3.0 * F(22) * xxz +
+                2.0 * F(23) * xyy + 2.0 * F(24) * xyz + 2.0 * F(25) * xzz + F(26) * yyy +
+                F(27) * yyz + F(28) * yzz + F(29) * zzz;
+            const double g4y = F(21) * xxx + 2.0 * F(23) * xxy + F(24) * xxz +
+                3.0 * F(26) * xyy + 2.0 * F(27) * xyz + F(28) * xzz + 4.0 * F(30) * yyy +
+                3.0 * F(31) * yyz + 2.0 * F(32) * yzz + F(33) * zzz;
+            const double g4z = F(22) * xxx + F(24) * xxy + 2.0 * F(25) * xxz + F(27) * xyy +
+                2.0 * F(28) * xyz + 3.0 * F(29) * xzz + F(31) * yyy + 2.0 * F(32) * yyz +
+                3.0 * F(33) * yzz + 4.0 * F(34) * zzz;
+            const double s4 = 0.25 * (x * g4x + y * g4y + z * g4z);
+            phi += s4 * d4;
+            radial += 9.0 * s4 * d5;
+            gx += g4x * d4;
+            gy += g4y * d4;
+            gz += g4z * d4;
+          }
+        }
+      }
+      sax += gx - radial * x;
+      say += gy - radial * y;
+      saz += gz - radial * z;
+      spot -= phi;
+    }
+    ax[i] += sax;
+    ay[i] += say;
+    az[i] += saz;
+    pot[i] += spot;
+  }
+#undef F
+}
+
+#define PKDDEM_PC(NAME, ORDER, SOFT)                                                          \
+  PKDDEM_KERNEL void NAME(int nt, const double *tx, const double *ty, const double *tz,       \
+                          const double *te, double *ax, double *ay, double *az, double *pot,  \
+                          int nc, const double *cx, const double *cy, const double *cz,       \
+                          const double *coef)                                                 \
+  {                                                                                           \
+    pc_body<ORDER, SOFT>(nt, tx, ty, tz, te, ax, ay, az, pot, nc, cx, cy, cz, coef);          \
+  }
+PKDDEM_PC(pc_order1, 1, false)
+PKDDEM_PC(pc_order2, 2, false)
+PKDDEM_PC(pc_order3, 3, false)
+PKDDEM_PC(pc_order4, 4, false)
+PKDDEM_PC(pc_order1_soft, 1, true)
+PKDDEM_PC(pc_order2_soft, 2, true)
+PKDDEM_PC(pc_order3_soft, 3, true)
+PKDDEM_PC(pc_order4_soft, 4, true)
+#undef PKDDEM_PC
+
+using PcKernel = void (*)(int, const double *, const double *, const double *, const double *,
+                          double *, double *, double *, double *, int, const double *,
+                          const double *, const double *, const double *);
+
+PcKernel pc_kernel(int order, bool soft_monopole)
+{
+  static const PcKernel plain[] = {pc_order1, pc_order1, pc_order2, pc_order3, pc_order4};
+  static const PcKernel soft[] = {pc_order1_soft, pc_order1_soft, pc_order2_soft,
+                                  pc_order3_soft, pc_order4_soft};
+  return soft_monopole ? soft[order] : plain[order];
+}
+
+void run_pp(GravitySoftening softening, Targets &t, const Sources &s)
+{
+  if (s.size() == 0) return;
+  auto *kernel = softening == GravitySoftening::none
+      ? pp_newton
+      : (softening == GravitySoftening::plummer ? pp_plummer : pp_spline);
+  kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
+         t.az.data(), t.pot.data(), s.size(), s.x.data(), s.y.data(), s.z.data(), s.m.data(),
+         s.eps.data());
+}
+
+void run_pc(const GravityOptions &opt, Targets &t, const Cells &c)
+{
+  if (c.size() == 0) return;
+  const int order = std::clamp(opt.order, 0, kMultipoleMaxOrder);
+  const PcKernel kernel = pc_kernel(order, opt.softening == GravitySoftening::plummer);
+  const int terms = multipole_size(order);
+  alignas(64) double coef[kMultipoleSize * kBlock];
+  for (int first = 0; first < c.size(); first += kBlock) {
+    const int count = std::min(kBlock, c.size() - first);
+    for (int k = 0; k < count; k++) {
+      const double *f = c.field[first + k];
+      for (int j = 0; j < terms; j++) coef[j * kBlock + k] = f[j];
+    }
+    kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
+           t.az.data(), t.pot.data(), count, c.x.data() + first, c.y.data() + first,
+           c.z.data() + first, coef);
+  }
+}
+
+// Accepted cells with at most this many particles go on the p-list: a particle interaction
+// costs about a fifth of a hexadecapole cell's, and is exact.
+int small_cell_limit(int order)
+{
+  static const int limit[] = {1, 1, 2, 3, 4};
+  return limit[std::clamp(order, 0, kMultipoleMaxOrder)];
+}
+
+}    // namespace
+
+struct GravityTree::Lists {
+  Sources particles;
+  Cells cells;
+  std::vector<int> stack;
+};
+
+GravityTree::GravityTree(const GravityOptions &options) : opt_(options)
+{
+  opt_.order = std::clamp(opt_.order, 0, kMultipoleMaxOrder);
+  opt_.bucket = std::max(1, opt_.bucket);
+  opt_.ewald_replicas = std::max(1, opt_.ewald_replicas);
+}
+
+Vec3 GravityTree::shift_vector(int s) const
+{
+  if (!opt_.periodic) return {0.0, 0.0, 0.0};
+  // s over (-R..R)^3, x fastest; the middle one is the box itself
+  const int R = opt_.ewald_replicas, side = 2 * R + 1;
+  return {(s % side - R) * opt_.box_len.x, (s / side % side - R) * opt_.box_len.y,
+          (s / (side * side) - R) * opt_.box_len.z};
+}
+
+namespace {
+struct BuildParticle {
+  double x[3], m, eps;
+  int index;
+};
+}    // namespace
+
+void GravityTree::build(int n, const double *x, const double *m, const double *eps)
+{
+  const double start = now();
+  n_ = n;
+  std::vector<BuildParticle> p(n);
+  for (int i = 0; i < n; i++) {
+    for (int d = 0; d < 3; d++) p[i].x[d] = x[3 * i + d];
+    if (opt_.periodic) {
+      const double lo[3] = {opt_.box_lo.x, opt_.box_lo.y, opt_.box_lo.z};
+      const double len[3] = {opt_.box_len.x, opt_.box_len.y, opt_.box_len.z};
+      for (int d = 0; d < 3; d++) {
+        double u = p[i].x[d] - lo[d];
+        u -= len[d] * std::floor(u / len[d]);
+        if (u >= len[d]) u = 0.0;    // round-off of a coordinate just below lo
+        p[i].x[d] = lo[d] + u;
+      }
+    }
+    p[i].m = m[i];
+    p[i].eps = opt_.softening == GravitySoftening::none ? 0.0 : (eps ? eps[i] : opt_.eps);
+    p[i].index = i;
+  }
+  nodes_.clear();
+  leaves_.clear();
+  moments_.clear();
+  eps_max_ = 0.0;
+  for (const auto &q : p) eps_max_ = std::max(eps_max_, q.eps);
+
+  // Top-down build over the particle array, partitioning it in place; a node's children are
+  // built after it, and its moments once they are done.
+  struct Pending {
+    int node, first, count;
+  };
+  std::vector<Pending> todo;
+  auto make_node = [&](int first, int count) {
+    Node nd{};
+    for (int d = 0; d < 3; d++) {
+      nd.lo[d] = kInf;
+      nd.hi[d] = -kInf;
+    }
+    for (int k = first; k < first + count; k++)
+      for (int d = 0; d < 3; d++) {
+        nd.lo[d] = std::min(nd.lo[d], p[k].x[d]);
+        nd.hi[d] = std::max(nd.hi[d], p[k].x[d]);
+      }
+    nd.first = first;
+    nd.count = count;
+    nd.left = nd.right = -1;
+    nodes_.push_back(nd);
+    return static_cast<int>(nodes_.size()) - 1;
+  };
+  if (n > 0) todo.push_back({make_node(0, n), 0, n});
+  while (!todo.empty()) {
+    const Pending job = todo.back();
+    todo.pop_back();
+    if (job.count <= opt_.bucket) continue;
+    const Node &nd = nodes_[job.node];
+    int axis = 0;
+    for (int d = 1; d < 3; d++)
+      if (nd.hi[d] - nd.lo[d] > nd.hi[axis] - nd.lo[axis]) axis = d;
+    const double mid = 0.5 * (nd.lo[axis] + nd.hi[axis]);
+    auto *begin = p.data() + job.first, *end = begin + job.count;
+    int left_count =
+        static_cast<int>(std::partition(begin, end, [&](const BuildParticle &q) {
+                           return q.x[axis] < mid;
+                         }) - begin);
+    if (left_count == 0 || left_count == job.count) left_count = job.count / 2;    // coincident
+    const int left = make_node(job.first, left_count);
+    const int right = make_node(job.first + left_count, job.count - left_count);
+    nodes_[job.node].left = left;
+    nodes_[job.node].right = right;
+    todo.push_back({right, job.first + left_count, job.count - left_count});
+    todo.push_back({left, job.first, left_count});
+  }
+
+  perm_.resize(n);
+  for (auto *v : {&x_, &y_, &z_, &m_, &eps_}) v->resize(n);
+  for (int k = 0; k < n; k++) {
+    perm_[k] = p[k].index;
+    x_[k] = p[k].x[0];
+    y_[k] = p[k].x[1];
+    z_[k] = p[k].x[2];
+    m_[k] = p[k].m;
+    eps_[k] = p[k].eps;
+  }
+  moments_.assign(nodes_.size() * kMultipoleSize, 0.0);
+  field_.assign(nodes_.size() * kMultipoleSize, 0.0);
+  // children have larger indices than their parent: finish in reverse
+  for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; i--) finish_node(i);
+  for (int i = 0; i < static_cast<int>(nodes_.size()); i++)
+    if (nodes_[i].left < 0) leaves_.push_back(i);
+  build_seconds_ = now() - start;
+}
+
+void GravityTree::finish_node(int index)
+{
+  Node &nd = nodes_[index];
+  double *mom = &moments_[index * kMultipoleSize];
+  const int order = opt_.order;
+  double mass = 0.0, c[3] = {0.0, 0.0, 0.0};
+  nd.eps_max = 0.0;
+  if (nd.left < 0) {
+    for (int k = nd.first; k < nd.first + nd.count; k++) {
+      mass += m_[k];
+      c[0] += m_[k] * x_[k];
+      c[1] += m_[k] * y_[k];
+      c[2] += m_[k] * z_[k];
+      nd.eps_max = std::max(nd.eps_max, eps_[k]);
+    }
+  } else {
+    for (int child : {nd.left, nd.right}) {
+      const Node &ch = nodes_[child];
+      const double mc = moments_[child * kMultipoleSize];
+      mass += mc;
+      for (int d = 0; d < 3; d++) c[d] += mc * ch.cm[d];
+      nd.eps_max = std::max(nd.eps_max, ch.eps_max);
+    }
+  }
+  for (int d = 0; d < 3; d++)
+    nd.cm[d] = mass > 0.0 ? c[d] / mass : 0.5 * (nd.lo[d] + nd.hi[d]);
+  // keep the centre inside the box against round-off
+  for (int d = 0; d < 3; d++) nd.cm[d] = std::clamp(nd.cm[d], nd.lo[d], nd.hi[d]);
+  const Vec3 cm = Vec3::load(nd.cm);
+  double corner2 = 0.0;    // farthest corner of the box from cm
+  for (int d = 0; d < 3; d++) {
+    const double e = std::max(nd.cm[d] - nd.lo[d], nd.hi[d] - nd.cm[d]);
+    corner2 += e * e;
+  }
+  if (nd.left < 0) {
+    double b2 = 0.0;
+    for (int k = nd.first; k < nd.first + nd.count; k++) {
+      const Vec3 dk = Vec3{x_[k], y_[k], z_[k]} - cm;
+      multipole_add_point(mom, order, dk, m_[k]);
+      b2 = std::max(b2, norm2(dk));
+    }
+    nd.bmax = std::sqrt(b2);
+  } else {
+    double b = 0.0;
+    for (int child : {nd.left, nd.right}) {
+      const Node &ch = nodes_[child];
+      const Vec3 shift = Vec3::load(ch.cm) - cm;
+      multipole_shift_add(&moments_[child * kMultipoleSize], order, shift, mom);
+      b = std::max(b, norm(shift) + ch.bmax);
+    }
+    nd.bmax = std::min(b, std::sqrt(corner2));
+  }
+  if (opt_.theta > 0.0) {
+    const double r_open = 2.0 / std::sqrt(3.0) * nd.bmax / opt_.theta;
+    nd.r_open2 = r_open * r_open;
+  } else {
+    nd.r_open2 = kInf;
+  }
+  multipole_field(mom, order, &field_[index * kMultipoleSize]);
+}
+
+bool GravityTree::accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
+                          double target_eps_max, bool &as_particles) const
+{
+  const double c[3] = {cell.cm[0] + shift.x, cell.cm[1] + shift.y, cell.cm[2] + shift.z};
+  double d2 = 0.0;    // from the centre of mass to the nearest point of the target box
+  for (int d = 0; d < 3; d++) {
+    const double gap = std::max({lo[d] - c[d], 0.0, c[d] - hi[d]});
+    d2 += gap * gap;
+  }
+  if (!(d2 > cell.r_open2)) return false;
+  if (opt_.softening != GravitySoftening::none) {
+    // every pair beyond 2 eps_ij = eps_i + eps_j: the expansion is then exactly Newtonian
+    const double reach = cell.bmax + cell.eps_max + target_eps_max;
+    if (d2 < reach * reach) return false;
+  }
+  as_particles = cell.count <= small_cell_limit(opt_.order);
+  return true;
+}
+
+void GravityTree::walk(const double *lo, const double *hi, double target_eps_max,
+                       Lists &lists) const
+{
+  if (nodes_.empty()) return;
+  for (int s = 0; s < shift_count(); s++) {
+    const Vec3 shift = shift_vector(s);
+    lists.stack.clear();
+    lists.stack.push_back(0);
+    while (!lists.stack.empty()) {
+      const int index = lists.stack.back();
+      lists.stack.pop_back();
+      const Node &nd = nodes_[index];
+      bool as_particles = false;
+      if (accepts(nd, shift, lo, hi, target_eps_max, as_particles) && !as_particles) {
+        lists.cells.add(nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
+                        &field_[index * kMultipoleSize]);
+      } else if (nd.left < 0 || as_particles) {
+        for (int k = nd.first; k < nd.first + nd.count; k++)
+          lists.particles.add(x_[k] + shift.x, y_[k] + shift.y, z_[k] + shift.z, m_[k], eps_[k]);
+      } else {
+        lists.stack.push_back(nd.right);
+        lists.stack.push_back(nd.left);
+      }
+    }
+  }
+}
+
+void GravityTree::export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max,
+                                 const Vec3 &shift, GravityExport &out) const
+{
+  const double blo[3] = {lo.x, lo.y, lo.z}, bhi[3] = {hi.x, hi.y, hi.z};
+  std::vector<int> stack{0};
+  while (!stack.empty()) {
+    const int index = stack.back();
+    stack.pop_back();
+    const Node &nd = nodes_[index];
+    bool as_particles = false;
+    if (accepts(nd, shift, blo, bhi, target_eps_max, as_particles) && !as_particles) {
+      GravityCellRecord rec{};
+      rec.center[0] = nd.cm[0] + shift.x;
+      rec.center[1] = nd.cm[1] + shift.y;
+      rec.center[2] = nd.cm[2] + shift.z;
+      rec.radius = nd.bmax;
+      std::memcpy(rec.moments, &moments_[index * kMultipoleSize], sizeof rec.moments);
+      out.cells.push_back(rec);
+    } else if (nd.left < 0 || as_particles) {
+      for (int k = nd.first; k < nd.first + nd.count; k++)
+        out.particles.push_back({{x_[k] + shift.x, y_[k] + shift.y, z_[k] + shift.z}, m_[k],
+                                 eps_[k]});
+    } else {
+      stack.push_back(nd.right);
+      stack.push_back(nd.left);
+    }
+  }
+}
+
+void GravityTree::export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out) const
+{
+  export_for(lo, hi, out, opt_.softening == GravitySoftening::none ? 0.0 : std::max(eps_max_, opt_.eps));
+}
+
+void GravityTree::export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out,
+                             double target_eps_max) const
+{
+  if (nodes_.empty()) return;
+  for (int s = 0; s < shift_count(); s++)
+    export_shifted(lo, hi, target_eps_max, shift_vector(s), out);
+}
+
+GravityCellRecord GravityTree::total_moments(const Vec3 &center) const
+{
+  GravityCellRecord rec{};
+  center.store(rec.center);
+  double r2 = 0.0;
+  for (int k = 0; k < n_; k++) {
+    const Vec3 d = Vec3{x_[k], y_[k], z_[k]} - center;
+    multipole_add_point(rec.moments, kMultipoleMaxOrder, d, m_[k]);
+    r2 = std::max(r2, norm2(d));
+  }
+  rec.radius = std::sqrt(r2);
+  return rec;
+}
+
+void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
+                           const GravityCellRecord *global_moments, double *acc, double *pot,
+                           GravityStats *stats) const
+{
+  const double start = now();
+  // Imported sources: the same for every bucket.
+  Sources in_particles;
+  Cells in_cells;
+  std::vector<double> in_fields;
+  size_t n_in_cells = 0;
+  for (const GravityExport *e : imported)
+    if (e) n_in_cells += e->cells.size();
+  in_fields.resize(n_in_cells * kMultipoleSize);
+  size_t c = 0;
+  for (const GravityExport *e : imported) {
+    if (!e) continue;
+    for (const auto &q : e->particles) in_particles.add(q.x[0], q.x[1], q.x[2], q.m, q.eps);
+    for (const auto &rec : e->cells) {
+      double *f = &in_fields[c++ * kMultipoleSize];
+      multipole_field(rec.moments, opt_.order, f);
+      in_cells.add(rec.center[0], rec.center[1], rec.center[2], f);
+    }
+  }
+
+  Targets t;
+  t.resize(opt_.bucket);
+  Lists lists;
+  double pp = 0.0, pc = 0.0;
+  for (int leaf : leaves_) {
+    const Node &nd = nodes_[leaf];
+    t.n = nd.count;
+    for (int i = 0; i < t.n; i++) {
+      const int k = nd.first + i;
+      t.x[i] = x_[k];
+      t.y[i] = y_[k];
+      t.z[i] = z_[k];
+      t.eps[i] = eps_[k];
+      t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0;
+    }
+    lists.particles.clear();
+    lists.cells.clear();
+    walk(nd.lo, nd.hi, nd.eps_max, lists);
+    run_pp(opt_.softening, t, lists.particles);
+    run_pc(opt_, t, lists.cells);
+    run_pp(opt_.softening, t, in_particles);
+    run_pc(opt_, t, in_cells);
+    pp += double(nd.count) * (lists.particles.size() + in_particles.size());
+    pc += double(nd.count) * (lists.cells.size() + in_cells.size());
+    for (int i = 0; i < nd.count; i++) {
+      const int k = nd.first + i;
+      double self = 0.0;    // the kernels' r = 0 self pair of a softened particle
+      if (eps_[k] > 0.0) {
+        if (opt_.softening == GravitySoftening::spline) self = -kSplineSelf * m_[k] / eps_[k];
+        if (opt_.softening == GravitySoftening::plummer) self = -m_[k] / eps_[k];
+      }
+      const int out = perm_[k];
+      if (acc) {
+        acc[3 * out] += opt_.G * t.ax[i];
+        acc[3 * out + 1] += opt_.G * t.ay[i];
+        acc[3 * out + 2] += opt_.G * t.az[i];
+      }
+      if (pot) pot[out] += opt_.G * (t.pot[i] - self);
+    }
+  }
+
+  if (opt_.periodic && n_ > 0) {
+    const Vec3 centre = opt_.box_lo + 0.5 * opt_.box_len;
+    const GravityCellRecord own = global_moments ? GravityCellRecord{} : total_moments(centre);
+    const EwaldCorrection ewald(opt_, global_moments ? *global_moments : own);
+    for (int k = 0; k < n_; k++) {
+      double p = 0.0;
+      Vec3 a{};
+      ewald.add({x_[k], y_[k], z_[k]}, p, a);
+      const int out = perm_[k];
+      if (acc) {
+        acc[3 * out] += a.x;
+        acc[3 * out + 1] += a.y;
+        acc[3 * out + 2] += a.z;
+      }
+      if (pot) pot[out] += p;
+    }
+  }
+  if (stats) {
+    stats->pp += pp;
+    stats->pc += pc;
+    stats->build_seconds += build_seconds_;
+    stats->walk_seconds += now() - start;
+  }
+}
+
+void gravity_direct_sum(const GravityOptions &options, int n, const double *x, const double *m,
+                        const double *eps, double *acc, double *pot)
+{
+  // Plain pairwise loop, written independently of the tree's kernels.
+  for (int i = 0; i < n; i++) {
+    const Vec3 xi = Vec3::load(x + 3 * i);
+    const double ei = options.softening == GravitySoftening::none ? 0.0 : (eps ? eps[i] : options.eps);
+    Vec3 a{};
+    double p = 0.0;
+    for (int j = 0; j < n; j++) {
+      if (j == i) continue;
+      const double ej = options.softening == GravitySoftening::none ? 0.0 : (eps ? eps[j] : options.eps);
+      const Vec3 d = Vec3::load(x + 3 * j) - xi;
+      const double r = norm(d);
+      const double h = 0.5 * (ei + ej);
+      double phi, f;    // potential and force factor per unit G m_j: a = f d
+      if (options.softening == GravitySoftening::plummer) {
+        const double s = std::sqrt(r * r + h * h);
+        phi = -1.0 / s;
+        f = 1.0 / (s * s * s);
+      } else if (options.softening == GravitySoftening::spline && r < 2.0 * h) {
+        const double u = r / h;
+        if (u < 1.0) {
+          phi = (2.0 / 3.0 * std::pow(u, 2) - 3.0 / 10.0 * std::pow(u, 4) +
+                 1.0 / 10.0 * std::pow(u, 5) - 7.0 / 5.0) / h;
+          f = (4.0 / 3.0 - 6.0 / 5.0 * u * u + 0.5 * u * u * u) / (h * h * h);
+        } else {
+          phi = (4.0 / 3.0 * u * u - u * u * u + 3.0 / 10.0 * std::pow(u, 4) -
+                 1.0 / 30.0 * std::pow(u, 5) - 8.0 / 5.0 + 1.0 / (15.0 * u)) / h;
+          f = (-1.0 / 15.0 + 8.0 / 3.0 * std::pow(u, 3) - 3.0 * std::pow(u, 4) +
+               6.0 / 5.0 * std::pow(u, 5) - 1.0 / 6.0 * std::pow(u, 6)) / (r * r * r);
+        }
+      } else {
+        if (r == 0.0) continue;    // coincident unsoftened pair: no finite answer
+        phi = -1.0 / r;
+        f = 1.0 / (r * r * r);
+      }
+      a += (options.G * m[j] * f) * d;
+      p += options.G * m[j] * phi;
+    }
+    if (acc) {
+      acc[3 * i] += a.x;
+      acc[3 * i + 1] += a.y;
+      acc[3 * i + 2] += a.z;
+    }
+    if (pot) pot[i] += p;
+  }
+}
+
+}    // namespace pkddem

@@ -1,0 +1,159 @@
+// pkddem: self-gravity by a pkdgrav-style tree. Engine-free (no LAMMPS, MPI, OpenMP or threads).
+//
+// A binary k-D tree split on the longest axis of each cell's squeezed bounding box at its spatial
+// midpoint (midpoint, not median: cells keep a bounded aspect ratio, which is what the multipole
+// error depends on, and squeezing already drops empty space; a cell whose particles all sit at
+// one point is split by count). Leaves ("buckets") hold up to options.bucket particles. Every
+// cell carries raw moments to hexadecapole about its centre of mass (multipole.h) and
+// B_max, the largest distance of its particles from that centre (bounded by both the children's
+// balls and the farthest corner of its box), and the opening radius
+// r_open = (2 / sqrt 3) B_max / theta. One walk per bucket builds a cell list (c-list) and a
+// particle list (p-list): a cell is accepted (c-list) when the distance from its centre of
+// mass to the nearest point of the bucket's box exceeds r_open, so the test holds for every
+// particle of the bucket; otherwise it is opened, and an opened leaf's particles go on the
+// p-list. Accepted cells with few particles also go on the p-list: that is exact and cheaper
+// than a multipole. theta = 0 opens everything (exact direct summation).
+//
+// Softening: per pair eps_ij = (eps_i + eps_j) / 2, pkdgrav's choice (its "twoh = h_i + h_j").
+//   spline:  Hernquist & Katz 1989 / Monaghan kernel, exactly Newtonian for r >= 2 eps_ij.
+//            A cell is accepted only when every pair it stands for is beyond 2 eps_ij, so cells
+//            are exact Newtonian expansions.
+//   plummer: phi = -G m / sqrt(r^2 + eps_ij^2). Same guard; accepted cells use the softened
+//            monopole with the target's eps and Newtonian higher moments (an approximation of
+//            relative size (eps / r)^2 (B_max / r)^2).
+// Self-interaction is excluded; two distinct particles at one point interact only if softened.
+//
+// Periodic (options.periodic): positions are wrapped into [box_lo, box_lo + box_len). The walk
+// covers the source tree shifted to the box and its 26 neighbours (a target's own images are
+// ordinary sources there), and gravity_ewald.h adds the rest of the periodic sum from the
+// whole box's moments, with the neutralising uniform background.
+#ifndef PKDDEM_CORE_GRAVITY_TREE_H
+#define PKDDEM_CORE_GRAVITY_TREE_H
+
+#include "vec3.h"
+
+#include <vector>
+
+namespace pkddem {
+
+enum class GravitySoftening { none, plummer, spline };    // spline: exactly Newtonian beyond 2 eps
+
+struct GravityOptions {
+  double G = 1.0;
+  double theta = 0.5;    // opening angle; 0 = exact direct summation (every cell opened)
+  int order = 4;         // multipole order 0..4 (4 = hexadecapole)
+  GravitySoftening softening = GravitySoftening::none;
+  double eps = 0.0;      // global softening length (ignored when per-particle eps given)
+  int bucket = 16;       // max particles per leaf
+  bool periodic = false;    // Ewald, all three dimensions
+  // Periodic: the tree walks the images within this many boxes per axis ((2R+1)^3 of them) and
+  // the Ewald correction adds the rest. Its error falls as (box radius / distance to the first
+  // image left out)^5: R = 2 is about 10 times more accurate than R = 1, for a longer walk.
+  int ewald_replicas = 1;
+  Vec3 box_lo{}, box_len{};    // periodic box
+};
+
+struct GravityStats {
+  double pp = 0, pc = 0;    // particle-particle and particle-cell interactions summed over targets
+  double build_seconds = 0, walk_seconds = 0;
+};
+
+// Trivially copyable records, sent between MPI ranks as raw doubles (39 and 5 doubles).
+// moments: the raw moments about `center` in multipole.h's layout (mass, dipole, quadrupole,
+// octupole, hexadecapole; 35 doubles). For exported cells center is the cell's centre of mass
+// (dipole zero) and radius its B_max; for total_moments, center is the caller's and radius the
+// largest distance of a particle from it.
+struct GravityCellRecord {
+  double center[3];
+  double radius;
+  double moments[35];
+};
+struct GravityParticleRecord {
+  double x[3];
+  double m;
+  double eps;
+};
+struct GravityExport {
+  std::vector<GravityCellRecord> cells;
+  std::vector<GravityParticleRecord> particles;
+};
+
+class GravityTree {
+ public:
+  explicit GravityTree(const GravityOptions &options);
+
+  // x: n positions as x[3*i..3*i+2]; m: masses; eps: per-particle softening lengths or nullptr
+  // (then options.eps). The tree copies what it needs (in its own order); build again each step.
+  void build(int n, const double *x, const double *m, const double *eps);
+
+  // Locally essential tree for a target region [lo, hi] (another rank's particles' bounding
+  // box): cells every target in the box would accept, and the particles of leaves it must
+  // open, by the same test as the walk. Periodic: the records of the 27 image shifts of this
+  // tree are appended already shifted (centres and positions moved by the image's offset), so
+  // the receiver adds them all without tests, whatever their count. Without a target eps the
+  // softening guard assumes the targets' eps are at most this tree's largest (or options.eps).
+  void export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out) const;
+  void export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out, double target_eps_max) const;
+
+  // Moments of all this tree's particles about `center` (additive over ranks).
+  GravityCellRecord total_moments(const Vec3 &center) const;
+
+  // Adds accelerations into acc[3*i..] and potentials per unit mass into pot[i] (energy =
+  // 1/2 sum m_i pot_i) of this tree's own particles (i as given to build) from this tree and the
+  // imported sources (already accepted by their exporters). Periodic: global_moments is the
+  // whole system's total_moments about the box centre (on one rank, this tree's), and the
+  // Ewald correction is added; otherwise it is ignored (may be nullptr). acc or pot may be
+  // nullptr; stats (may be nullptr) is added to.
+  void evaluate(const std::vector<const GravityExport *> &imported,
+                const GravityCellRecord *global_moments, double *acc, double *pot,
+                GravityStats *stats) const;
+
+  int size() const { return n_; }
+  int cell_count() const { return static_cast<int>(nodes_.size()); }
+  const GravityOptions &options() const { return opt_; }
+
+ private:
+  struct Node {
+    double lo[3], hi[3];    // squeezed bounds
+    double cm[3];
+    double bmax;
+    double r_open2;         // r_open^2 (infinite at theta = 0)
+    double eps_max;         // largest softening of its particles
+    int first, count;       // its particles, contiguous in tree order
+    int left, right;        // children; -1 for a leaf
+  };
+  struct Lists;
+
+  int build_node(int first, int count, int depth);
+  void finish_node(int index);
+  bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
+               double target_eps_max, bool &as_particles) const;
+  void walk(const double *lo, const double *hi, double target_eps_max, Lists &lists) const;
+  void export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max, const Vec3 &shift,
+                      GravityExport &out) const;
+  int shift_count() const
+  {
+    const int side = 2 * opt_.ewald_replicas + 1;
+    return opt_.periodic ? side * side * side : 1;
+  }
+  Vec3 shift_vector(int s) const;
+
+  GravityOptions opt_;
+  int n_ = 0;
+  double build_seconds_ = 0.0;
+  double eps_max_ = 0.0;
+  std::vector<int> perm_;                        // tree position -> caller's index
+  std::vector<double> x_, y_, z_, m_, eps_;      // particles in tree order
+  std::vector<Node> nodes_;
+  std::vector<double> moments_;                  // 35 per node, raw, about its cm
+  std::vector<double> field_;                    // 35 per node, multipole_field
+  std::vector<int> leaves_;
+};
+
+// Exact O(N^2) reference with the same softening (non-periodic).
+void gravity_direct_sum(const GravityOptions &options, int n, const double *x, const double *m,
+                        const double *eps, double *acc, double *pot);
+
+}    // namespace pkddem
+
+#endif

@@ -1,0 +1,356 @@
+#include "core/gravity_tree.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+using namespace pkddem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Set {
+  std::vector<double> x, m, eps;
+  int size() const { return static_cast<int>(m.size()); }
+  void add(const Vec3 &p, double mass, double soft = 0.0)
+  {
+    x.insert(x.end(), {p.x, p.y, p.z});
+    m.push_back(mass);
+    eps.push_back(soft);
+  }
+};
+
+// Plummer sphere, scale radius 1, total mass 1, truncated at 20 scale radii.
+Set plummer(int n, unsigned seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Set s;
+  for (int i = 0; i < n; i++) {
+    double r;
+    do {
+      r = 1.0 / std::sqrt(std::pow(u(rng), -2.0 / 3.0) - 1.0);
+    } while (!(r < 20.0));
+    const double cz = 2.0 * u(rng) - 1.0, phi = 2.0 * kPi * u(rng), sz = std::sqrt(1.0 - cz * cz);
+    s.add({r * sz * std::cos(phi), r * sz * std::sin(phi), r * cz}, 1.0 / n);
+  }
+  return s;
+}
+
+struct Field {
+  std::vector<double> acc, pot;
+  explicit Field(int n) : acc(3 * n, 0.0), pot(n, 0.0) {}
+  Vec3 a(int i) const { return Vec3::load(&acc[3 * i]); }
+};
+
+Field tree_field(const GravityOptions &opt, const Set &s, GravityStats *stats = nullptr)
+{
+  GravityTree tree(opt);
+  tree.build(s.size(), s.x.data(), s.m.data(), s.eps.data());
+  Field f(s.size());
+  tree.evaluate({}, nullptr, f.acc.data(), f.pot.data(), stats);
+  return f;
+}
+
+Field direct_field(const GravityOptions &opt, const Set &s)
+{
+  Field f(s.size());
+  gravity_direct_sum(opt, s.size(), s.x.data(), s.m.data(), s.eps.data(), f.acc.data(),
+                     f.pot.data());
+  return f;
+}
+
+// rms over particles of |a - a_ref| / |a_ref|
+double rms_error(const Field &f, const Field &ref)
+{
+  double sum = 0.0;
+  const int n = static_cast<int>(ref.pot.size());
+  for (int i = 0; i < n; i++) sum += norm2(f.a(i) - ref.a(i)) / norm2(ref.a(i));
+  return std::sqrt(sum / n);
+}
+
+double max_error(const Field &f, const Field &ref, double *pot_err = nullptr)
+{
+  double worst = 0.0, worst_pot = 0.0;
+  for (size_t i = 0; i < ref.pot.size(); i++) {
+    worst = std::max(worst, norm(f.a(i) - ref.a(i)) / norm(ref.a(i)));
+    worst_pot = std::max(worst_pot, std::fabs(f.pot[i] - ref.pot[i]) / std::fabs(ref.pot[i]));
+  }
+  if (pot_err) *pot_err = worst_pot;
+  return worst;
+}
+
+}    // namespace
+
+TEST(GravityTree, ThetaZeroIsDirectSum)
+{
+  // A clumpy set with per-particle softening of 0.05..0.125 (many pairs inside 2 eps).
+  const int n = 500;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Set s;
+  for (int i = 0; i < n; i++) {
+    const double scale = i % 3 ? 1.0 : 0.1;
+    s.add({scale * u(rng), scale * u(rng), scale * u(rng)}, 1.0 + 0.5 * u(rng),
+          0.05 * (1.75 + 0.75 * u(rng)));
+  }
+  for (auto soft : {GravitySoftening::none, GravitySoftening::plummer, GravitySoftening::spline}) {
+    GravityOptions opt;
+    opt.theta = 0.0;
+    opt.softening = soft;
+    GravityStats stats;
+    const Field f = tree_field(opt, s, &stats);
+    const Field ref = direct_field(opt, s);
+    double pot_err;
+    const double acc_err = max_error(f, ref, &pot_err);
+    std::printf("softening %d: max rel acc error %.2e, pot %.2e\n", static_cast<int>(soft),
+                acc_err, pot_err);
+    // the same pairs summed in another order (vector lanes): round-off of ~500 terms
+    EXPECT_LT(acc_err, 1e-12);
+    EXPECT_LT(pot_err, 1e-12);
+    EXPECT_EQ(stats.pc, 0.0);
+    EXPECT_EQ(stats.pp, double(n) * n);    // self pairs included in the count, masked
+  }
+  // one global eps instead of per-particle values
+  GravityOptions opt;
+  opt.theta = 0.0;
+  opt.softening = GravitySoftening::spline;
+  opt.eps = 0.07;
+  GravityTree tree(opt);
+  tree.build(n, s.x.data(), s.m.data(), nullptr);
+  Field f(n), ref(n);
+  tree.evaluate({}, nullptr, f.acc.data(), f.pot.data(), nullptr);
+  gravity_direct_sum(opt, n, s.x.data(), s.m.data(), nullptr, ref.acc.data(), ref.pot.data());
+  EXPECT_LT(max_error(f, ref), 1e-12);
+}
+
+TEST(GravityTree, PlummerSphereTheta05Hexadecapole)
+{
+  const Set s = plummer(10000, 42);
+  GravityOptions opt;
+  opt.theta = 0.5;
+  opt.order = 4;
+  GravityStats stats;
+  const Field f = tree_field(opt, s, &stats);
+  const Field ref = direct_field(opt, s);
+  const double rms = rms_error(f, ref);
+  std::printf("Plummer N=1e4 theta 0.5 order 4: rms rel force error %.3e, %.0f pp + %.0f pc per "
+              "particle\n", rms, stats.pp / s.size(), stats.pc / s.size());
+  // the brief's bound; measured ~6e-5 (pkdgrav-class accuracy at theta 0.5, hexadecapole)
+  EXPECT_LT(rms, 1e-4);
+  // the potential too, relative to its typical size
+  double perr = 0.0, pref = 0.0;
+  for (int i = 0; i < s.size(); i++) {
+    perr += (f.pot[i] - ref.pot[i]) * (f.pot[i] - ref.pot[i]);
+    pref += ref.pot[i] * ref.pot[i];
+  }
+  EXPECT_LT(std::sqrt(perr / pref), 1e-4);
+}
+
+TEST(GravityTree, ErrorFallsWithThetaAndOrder)
+{
+  const Set s = plummer(4000, 7);
+  GravityOptions opt;
+  const Field ref = direct_field(opt, s);
+  double last = 1e300;
+  for (double theta : {0.9, 0.7, 0.5, 0.3}) {
+    opt.theta = theta;
+    opt.order = 4;
+    const double e = rms_error(tree_field(opt, s), ref);
+    std::printf("order 4, theta %.1f: rms %.3e\n", theta, e);
+    EXPECT_LT(e, last) << theta;
+    last = e;
+  }
+  last = 1e300;
+  for (int order = 0; order <= 4; order++) {
+    opt.theta = 0.7;
+    opt.order = order;
+    const double e = rms_error(tree_field(opt, s), ref);
+    std::printf("theta 0.7, order %d: rms %.3e\n", order, e);
+    // about the centre of mass the dipole vanishes: orders 0 and 1 are the same expansion
+    if (order == 1) {
+      EXPECT_LE(e, last);
+    } else {
+      EXPECT_LT(e, last) << order;
+    }
+    last = e;
+  }
+}
+
+TEST(GravityTree, ShellTheoremAndUniformSphere)
+{
+  GravityOptions opt;
+  opt.theta = 0.5;
+  // A thin shell of radius 1, mass 1, from a Fibonacci lattice of 20000 points (near-uniform,
+  // so discreteness noise is far below a random set's), plus massless probes inside and out.
+  Set s;
+  const int n = 20000;
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; i++) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n, rho = std::sqrt(1.0 - z * z);
+    s.add({rho * std::cos(golden * i), rho * std::sin(golden * i), z}, 1.0 / n);
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::pair<int, double>> probes;
+  for (double r : {0.0, 0.3, 0.6, 0.8, 1.5, 2.0, 4.0})
+    for (int k = 0; k < 5; k++) {
+      Vec3 d{u(rng), u(rng), u(rng)};
+      d = (1.0 / norm(d)) * d;
+      probes.push_back({s.size(), r});
+      s.add(r * d, 0.0);
+    }
+  const Field f = tree_field(opt, s);
+  double worst_in = 0.0, worst_out = 0.0;
+  for (const auto &[i, r] : probes) {
+    const Vec3 a = f.a(i);
+    if (r < 1.0) {
+      worst_in = std::max(worst_in, norm(a));
+    } else {
+      const Vec3 x = Vec3::load(&s.x[3 * i]);
+      worst_out = std::max(worst_out, norm(a + (1.0 / (r * r * r)) * x) * r * r);
+    }
+  }
+  std::printf("shell: max |g| inside %.2e GM/R^2, max rel error outside %.2e\n", worst_in,
+              worst_out);
+  // Fibonacci shell of 20000 points seen from >= 0.2 R inside the surface: discreteness
+  // leaves ~1e-5, the tree ~1e-4; outside the shell is a point mass to the tree's accuracy.
+  EXPECT_LT(worst_in, 1e-3);
+  EXPECT_LT(worst_out, 1e-3);
+
+  // Uniform ball of radius 1 from a cubic lattice of spacing h = 1/20 (33 401 sites), probed at
+  // lattice-cell centres, where the nearby sites' pull cancels by symmetry: g = -G M r / R^3
+  // up to the surface's staircase (the ball's radius taken from its volume); measured 1.1e-3.
+  Set ball;
+  const double h = 0.05;
+  for (int i = -20; i <= 20; i++)
+    for (int j = -20; j <= 20; j++)
+      for (int k = -20; k <= 20; k++)
+        if (i * i + j * j + k * k <= 400) ball.add({i * h, j * h, k * h}, 1.0);
+  const double mass = ball.size();
+  for (auto &mk : ball.m) mk = 1.0 / mass;
+  const double radius = std::cbrt(3.0 * mass * h * h * h / (4.0 * kPi));    // same volume
+  std::vector<int> inner;
+  for (const Vec3 p : {Vec3{0.125, 0.125, 0.125}, Vec3{0.325, 0.025, -0.175},
+                       Vec3{-0.475, 0.225, 0.075}, Vec3{0.025, -0.625, 0.325}}) {
+    inner.push_back(ball.size());
+    ball.add(p, 0.0);
+  }
+  const Field g = tree_field(opt, ball);
+  double worst = 0.0;
+  for (int i : inner) {
+    const Vec3 x = Vec3::load(&ball.x[3 * i]);
+    const Vec3 want = (-1.0 / (radius * radius * radius)) * x;
+    worst = std::max(worst, norm(g.a(i) - want) / norm(want));
+  }
+  std::printf("uniform ball: max rel deviation from g ~ r: %.2e\n", worst);
+  EXPECT_LT(worst, 5e-3);
+}
+
+TEST(GravityTree, LocallyEssentialTreeMatchesOneTree)
+{
+  const Set all = plummer(4000, 11);
+  // split by the plane x = 0.1
+  Set part[2];
+  std::vector<int> where[2];
+  for (int i = 0; i < all.size(); i++) {
+    const int side = all.x[3 * i] < 0.1 ? 0 : 1;
+    part[side].add(Vec3::load(&all.x[3 * i]), all.m[i]);
+    where[side].push_back(i);
+  }
+  for (double theta : {0.0, 0.6}) {
+    GravityOptions opt;
+    opt.theta = theta;
+    GravityTree a(opt), b(opt);
+    a.build(part[0].size(), part[0].x.data(), part[0].m.data(), nullptr);
+    b.build(part[1].size(), part[1].x.data(), part[1].m.data(), nullptr);
+    auto bounds = [](const Set &s, Vec3 &lo, Vec3 &hi) {
+      lo = hi = Vec3::load(&s.x[0]);
+      for (int i = 0; i < s.size(); i++) {
+        lo = {std::min(lo.x, s.x[3 * i]), std::min(lo.y, s.x[3 * i + 1]), std::min(lo.z, s.x[3 * i + 2])};
+        hi = {std::max(hi.x, s.x[3 * i]), std::max(hi.y, s.x[3 * i + 1]), std::max(hi.z, s.x[3 * i + 2])};
+      }
+    };
+    Vec3 lo[2], hi[2];
+    bounds(part[0], lo[0], hi[0]);
+    bounds(part[1], lo[1], hi[1]);
+    GravityExport from_b, from_a;
+    b.export_for(lo[0], hi[0], from_b);
+    a.export_for(lo[1], hi[1], from_a);
+    Field fa(part[0].size()), fb(part[1].size());
+    a.evaluate({&from_b}, nullptr, fa.acc.data(), fa.pot.data(), nullptr);
+    b.evaluate({&from_a}, nullptr, fb.acc.data(), fb.pot.data(), nullptr);
+    Field merged(all.size());
+    for (int side = 0; side < 2; side++) {
+      const Field &f = side ? fb : fa;
+      for (size_t k = 0; k < where[side].size(); k++) {
+        const int i = where[side][k];
+        for (int d = 0; d < 3; d++) merged.acc[3 * i + d] = f.acc[3 * k + d];
+        merged.pot[i] = f.pot[k];
+      }
+    }
+    const Field one = tree_field(opt, all);
+    const Field exact = direct_field(opt, all);
+    const double e_let = rms_error(merged, exact), e_one = rms_error(one, exact);
+    std::printf("theta %.1f: exported %zu+%zu cells, %zu+%zu particles; rms error LET %.3e, one "
+                "tree %.3e\n", theta, from_a.cells.size(), from_b.cells.size(),
+                from_a.particles.size(), from_b.particles.size(), e_let, e_one);
+    if (theta == 0.0) {
+      // every source travels as a particle: the exact sum again, to round-off
+      EXPECT_TRUE(from_a.cells.empty() && from_b.cells.empty());
+      EXPECT_LT(max_error(merged, exact), 1e-12);
+    } else {
+      // two trees accept no worse cells than one tree does: within the one tree's error
+      EXPECT_LT(e_let, 1.5 * e_one);
+      EXPECT_LT(rms_error(merged, one), 2.0 * e_one);
+    }
+  }
+}
+
+TEST(GravityTree, SplineSofteningKernel)
+{
+  // Two particles of mass 1 with eps = 0.1: a test particle (mass 0) at distance r sees the
+  // kernel of the other.
+  GravityOptions opt;
+  opt.softening = GravitySoftening::spline;
+  opt.eps = 0.1;
+  opt.theta = 0.0;
+  auto probe = [&](double r, double &pot, double &acc_r) {
+    const double x[6] = {0, 0, 0, r, 0, 0}, m[2] = {1.0, 0.0};
+    GravityTree tree(opt);
+    tree.build(2, x, m, nullptr);
+    double acc[6] = {0}, p[2] = {0};
+    tree.evaluate({}, nullptr, acc, p, nullptr);
+    pot = p[1];
+    acc_r = acc[3];
+  };
+  double pot, acc;
+  // exactly Newtonian from r = 2 eps on: round-off only
+  for (double r : {0.2, 0.2000001, 0.3, 1.0, 7.0}) {
+    probe(r, pot, acc);
+    EXPECT_NEAR(pot, -1.0 / r, 1e-14 / r) << r;
+    EXPECT_NEAR(acc, -1.0 / (r * r), 1e-14 / (r * r)) << r;
+  }
+  // finite at r = 0: the kernel's central value -(7/5) G m / eps, and no force
+  probe(0.0, pot, acc);
+  EXPECT_NEAR(pot, -14.0, 1e-12);
+  EXPECT_EQ(acc, 0.0);
+  // continuous at the kernel's joins u = 1 and u = 2 (values a relative 1e-9 apart differ by
+  // the slope times 1e-9 only)
+  for (double join : {0.1, 0.2}) {
+    double p_lo, a_lo, p_hi, a_hi;
+    probe(join * (1.0 - 1e-9), p_lo, a_lo);
+    probe(join * (1.0 + 1e-9), p_hi, a_hi);
+    EXPECT_NEAR(p_lo, p_hi, 1e-7 * std::fabs(p_hi)) << join;
+    EXPECT_NEAR(a_lo, a_hi, 1e-7 * std::fabs(a_hi)) << join;
+  }
+  // softer than Newtonian inside, and monotone: |a| rises from 0 to its peak then joins 1/r^2
+  probe(0.05, pot, acc);
+  EXPECT_GT(acc, -1.0 / (0.05 * 0.05));
+  EXPECT_LT(acc, 0.0);
+}
