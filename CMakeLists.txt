@@ -37,9 +37,18 @@ add_library(pkddem_core STATIC
   src/USER-PKDDEM/core/ssdem_contact.cpp
   src/USER-PKDDEM/core/ssdem_material.cpp
   src/USER-PKDDEM/core/contact_history_store.cpp
+  src/USER-PKDDEM/core/multipole.cpp
+  src/USER-PKDDEM/core/gravity_tree.cpp
+  src/USER-PKDDEM/core/gravity_ewald.cpp
+  src/USER-PKDDEM/core/hard_sphere.cpp
+  src/USER-PKDDEM/core/hsdem_drift.cpp
   src/USER-PKDDEM/core/wall_geometry.cpp
   src/USER-PKDDEM/core/wall_spec.cpp)
 target_include_directories(pkddem_core PUBLIC src/USER-PKDDEM)
+# Gravity kernels: no errno from sqrt and no FP traps (nothing reads either), so their loops
+# with masked self pairs vectorise; -fopenmp-simd honours "omp simd" hints only (no OpenMP).
+set_source_files_properties(src/USER-PKDDEM/core/gravity_tree.cpp src/USER-PKDDEM/core/gravity_ewald.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 
 # The LAMMPS plugin: LAMMPS loads every file on LAMMPS_PLUGIN_PATH ending in plugin.so.
 configure_file(src/USER-PKDDEM/version_pkddem.h.in version_pkddem.h @ONLY)
@@ -47,7 +56,9 @@ add_library(pkddemplugin MODULE
   src/USER-PKDDEM/pkddem_plugin.cpp
   src/USER-PKDDEM/pair_ssdem.cpp
   src/USER-PKDDEM/fix_ssdem_state.cpp
-  src/USER-PKDDEM/fix_wall_pkd.cpp)
+  src/USER-PKDDEM/fix_wall_pkd.cpp
+  src/USER-PKDDEM/fix_hsdem.cpp
+  src/USER-PKDDEM/fix_gravity_tree.cpp)
 set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)
@@ -61,3 +72,6 @@ endif()
 add_executable(pkddem_kernel_cost bench/kernel_cost.cpp)
 target_link_libraries(pkddem_kernel_cost PRIVATE pkddem_core)
 set_target_properties(pkddem_kernel_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY bench)
+add_executable(pkddem_gravity_cost bench/gravity_cost.cpp)
+target_link_libraries(pkddem_gravity_cost PRIVATE pkddem_core)
+set_target_properties(pkddem_gravity_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY bench)

@@ -6,6 +6,11 @@ add_executable(pkddem_unit_tests
   unit/test_ssdem_contact.cpp
   unit/test_ssdem_material.cpp
   unit/test_contact_history_store.cpp
+  unit/test_multipole.cpp
+  unit/test_gravity_tree.cpp
+  unit/test_gravity_ewald.cpp
+  unit/test_hard_sphere.cpp
+  unit/test_hsdem_drift.cpp
   unit/test_wall_geometry.cpp
   unit/test_ssdem_wall.cpp
   unit/test_wall_spec.cpp)

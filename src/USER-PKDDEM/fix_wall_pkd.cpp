@@ -32,7 +32,8 @@ using pkddem::WallSpec;
 ------------------------------------------------------------------------- */
 
 FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), history_size(0), history(nullptr), pair(nullptr), totals_summed(false)
+    Fix(lmp, narg, arg), hard(false), history_size(0), history(nullptr), pair(nullptr),
+    totals_summed(false)
 {
   if (narg < 4)
     error->all(FLERR, "Fix wall/pkd: expected a wall type (plane, disk, rectangle, triangle, "
@@ -132,6 +133,7 @@ int FixWallPkd::setmask()
 
 void FixWallPkd::init()
 {
+  if (hard) return;
   pair = dynamic_cast<PairSSDEM *>(force->pair_match("ssdem", 1));
   if (!pair || force->pair != pair)
     error->all(FLERR, "Fix wall/pkd requires pair_style ssdem (walls take its materials)");
@@ -160,11 +162,13 @@ void FixWallPkd::init()
 
 void FixWallPkd::setup(int)
 {
+  if (hard) return;
   contacts(false);    // as the pair style: a run's setup does not age contacts
 }
 
 void FixWallPkd::post_force(int)
 {
+  if (hard) return;
   contacts(true);
 }
 

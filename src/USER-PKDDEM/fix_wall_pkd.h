@@ -24,6 +24,11 @@ class FixWallPkd : public Fix {
   void post_force(int) override;
   double compute_vector(int) override;
 
+  // fix hsdem collides its spheres with these walls as hard surfaces: the wall then applies no
+  // soft-contact forces and needs no pair style.
+  void make_hard() { hard = true; }
+  const std::vector<pkddem::WallSpec> &wall_specs() const { return walls; }
+
   double memory_usage() override;
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -37,6 +42,7 @@ class FixWallPkd : public Fix {
 
  private:
   std::vector<pkddem::WallSpec> walls;
+  bool hard;    // used by fix hsdem (see make_hard)
   int history_size;    // doubles per atom: one SsdemHistory per wall
   double **history;    // per atom, history_size
 

@@ -2,6 +2,8 @@
    LAMMPS_PLUGIN_PATH). The wheel does not ship lammpsplugin.h, so its C interface is
    declared here from the LAMMPS documentation of the plugin command. */
 
+#include "fix_gravity_tree.h"
+#include "fix_hsdem.h"
 #include "fix_ssdem_state.h"
 #include "fix_wall_pkd.h"
 #include "pair_ssdem.h"
@@ -39,6 +41,16 @@ void *create_fix_wall_pkd(void *lmp, int narg, char **arg)
   return new LAMMPS_NS::FixWallPkd(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
 }
 
+void *create_fix_hsdem(void *lmp, int narg, char **arg)
+{
+  return new LAMMPS_NS::FixHsdem(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_fix_gravity_tree(void *lmp, int narg, char **arg)
+{
+  return new LAMMPS_NS::FixGravityTree(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+}
+
 void *create_fix_ssdem_state(void *lmp, int narg, char **arg)
 {
   return new LAMMPS_NS::FixSsdemState(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
@@ -69,5 +81,15 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "wall/pkd";
   plugin.info = "pkddem " PKDDEM_VERSION ": pkdgrav's walls with the ssdem contact law";
   plugin.creator.fix = &create_fix_wall_pkd;
+  register_style(&plugin, lmp);
+
+  plugin.name = "hsdem";
+  plugin.info = "pkddem " PKDDEM_VERSION ": hard-sphere event collisions in the drift";
+  plugin.creator.fix = &create_fix_hsdem;
+  register_style(&plugin, lmp);
+
+  plugin.name = "gravity/tree";
+  plugin.info = "pkddem " PKDDEM_VERSION ": k-D tree self-gravity with multipoles and Ewald";
+  plugin.creator.fix = &create_fix_gravity_tree;
   register_style(&plugin, lmp);
 }

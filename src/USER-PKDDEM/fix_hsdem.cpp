@@ -1,0 +1,739 @@
+/* pkddem: fix hsdem. Prediction, resolution and the event queue live in core/; this file
+   maps LAMMPS atoms, ranks and commands onto them. The rank protocol is described in
+   docs/fix_hsdem.md and core/hsdem_drift.h. */
+
+#include "fix_hsdem.h"
+
+#include "fix_wall_pkd.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <unordered_map>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using pkddem::HardSphere;
+using pkddem::HsdemDrift;
+using pkddem::HsdemEvent;
+using pkddem::Vec3;
+
+namespace {
+
+constexpr double INF = std::numeric_limits<double>::infinity();
+constexpr int KEY_SIZE = 5;    // t, smaller tag, larger tag, wall, rank
+constexpr int BODY_MESSAGE = 15;    // tag, t, dead, m, r, v[3], w[3], jump[3], partner tag
+
+// Lexicographic minimum of event keys: the earliest event over all ranks, ties broken as
+// HsdemDrift orders them, then by rank so that exactly one rank executes it.
+void earliest_key(void *in, void *inout, int *len, MPI_Datatype *)
+{
+  auto *a = static_cast<double *>(in);
+  auto *b = static_cast<double *>(inout);
+  for (int k = 0; k < *len; k += KEY_SIZE)
+    if (std::lexicographical_compare(a + k, a + k + KEY_SIZE, b + k, b + k + KEY_SIZE))
+      std::copy(a + k, a + k + KEY_SIZE, b + k);
+}
+
+bool default_gravitational_constant(const char *unit_style, double &G)
+{
+  if (strcmp(unit_style, "si") == 0) G = 6.67430e-11;
+  else if (strcmp(unit_style, "cgs") == 0) G = 6.67430e-8;
+  else if (strcmp(unit_style, "lj") == 0) G = 1.0;
+  else return false;
+  return true;
+}
+
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   fix ID group hsdem [en E] [et E] [outcome bounce|merge|merge/escape F] [G value]
+       [overlap error|repel|adjust|ignore] [collapse N] [walls WALLFIX ...] [log FILE]
+------------------------------------------------------------------------- */
+
+FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), x_at_neighboring(nullptr), dead(nullptr), any_dead(false),
+    event_log(nullptr)
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
+    error->all(FLERR, "Fix hsdem requires atom_style sphere");
+  bool have_G = default_gravitational_constant(update->unit_style, options.G);
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (key == "walls") {
+      // walls ID [ID ...]: fix wall/pkd IDs, up to the next keyword
+      int last = iarg + 1;
+      while (last < narg && modify->get_fix_by_id(arg[last])) {
+        auto *wall = dynamic_cast<FixWallPkd *>(modify->get_fix_by_id(arg[last]));
+        if (!wall || strcmp(modify->get_fix_by_id(arg[last])->style, "wall/pkd") != 0)
+          error->all(FLERR, "Fix hsdem: walls: fix {} is not a fix wall/pkd", arg[last]);
+        wall_fix_ids.emplace_back(arg[last]);
+        wall->make_hard();
+        last++;
+      }
+      if (last == iarg + 1)
+        error->all(FLERR, "Fix hsdem: walls needs the IDs of fix wall/pkd commands defined "
+                   "before fix hsdem{}", iarg + 1 < narg ? fmt::format(" (no fix {})", arg[iarg + 1]) : "");
+      iarg = last - 2;
+      continue;
+    }
+    if (iarg + 1 >= narg) error->all(FLERR, "Fix hsdem: keyword {} needs a value", key);
+    const std::string value = arg[iarg + 1];
+    if (key == "en") {
+      options.e.en = utils::numeric(FLERR, value, false, lmp);
+      if (!(options.e.en >= 0.0 && options.e.en <= 1.0))
+        error->all(FLERR, "Fix hsdem: en must be in [0, 1], not {}", value);
+    } else if (key == "et") {
+      options.e.et = utils::numeric(FLERR, value, false, lmp);
+      if (!(options.e.et >= -1.0 && options.e.et <= 1.0))
+        error->all(FLERR, "Fix hsdem: et must be in [-1, 1], not {}", value);
+    } else if (key == "outcome") {
+      if (value == "bounce") {
+        options.outcome = pkddem::kHsdemBounce;
+      } else if (value == "merge") {
+        options.outcome = pkddem::kHsdemMerge;
+      } else if (value == "merge/escape") {
+        if (iarg + 2 >= narg) error->all(FLERR, "Fix hsdem: outcome merge/escape needs F");
+        options.outcome = pkddem::kHsdemMergeEscape;
+        options.merge_escape_f = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        if (!(options.merge_escape_f > 0.0))
+          error->all(FLERR, "Fix hsdem: merge/escape F must be > 0, not {}", arg[iarg + 2]);
+        iarg++;
+      } else {
+        error->all(FLERR, "Fix hsdem: outcome must be bounce, merge or merge/escape, not {}",
+                   value);
+      }
+    } else if (key == "G") {
+      options.G = utils::numeric(FLERR, value, false, lmp);
+      if (!(options.G > 0.0)) error->all(FLERR, "Fix hsdem: G must be > 0, not {}", value);
+      have_G = true;
+    } else if (key == "overlap") {
+      if (value == "error") options.overlap = pkddem::kHsdemOverlapError;
+      else if (value == "ignore") options.overlap = pkddem::kHsdemOverlapIgnore;
+      else if (value == "repel") options.overlap = pkddem::kHsdemOverlapRepel;
+      else if (value == "adjust") options.overlap = pkddem::kHsdemOverlapAdjust;
+      else
+        error->all(FLERR, "Fix hsdem: overlap must be error, ignore, repel or adjust, not {}",
+                   value);
+    } else if (key == "log") {
+      options.record = true;
+      if (comm->me == 0) {
+        event_log = fopen(value.c_str(), "w");
+        if (!event_log)
+          error->one(FLERR, "Fix hsdem: cannot open log file {}: {}", value, utils::getsyserror());
+        fprintf(event_log, "# fix hsdem %s: one line per collision\n"
+                "# step time kind id1 id2-or-wall normal-approach-speed\n"
+                "# kind: bounce, merge (id2 merged into id1), wall (the wall's index, from 1)\n", id);
+      }
+    } else if (key == "collapse") {
+      options.max_pair_collisions_per_drift = utils::inumeric(FLERR, value, false, lmp);
+      if (options.max_pair_collisions_per_drift < 1)
+        error->all(FLERR, "Fix hsdem: collapse must be >= 1, not {}", value);
+    } else {
+      error->all(FLERR, "Fix hsdem: unknown keyword {}", key);
+    }
+  }
+  if (options.outcome == pkddem::kHsdemMergeEscape && !have_G)
+    error->all(FLERR, "Fix hsdem: units {} need an explicit G for merge/escape",
+               update->unit_style);
+
+  time_integrate = 1;
+  vector_flag = 1;
+  size_vector = 5;
+  global_freq = 1;
+  extvector = 1;
+  restart_global = 1;
+  comm_forward = 6;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  std::fill(counts_local, counts_local + 5, 0.0);
+  std::fill(counts_restart, counts_restart + 5, 0.0);
+  nlocal_body_count = 0;
+  MPI_Op_create(&earliest_key, 1, &earliest_op);
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+}
+
+FixHsdem::~FixHsdem()
+{
+  atom->delete_callback(id, Atom::GROW);
+  memory->destroy(x_at_neighboring);
+  memory->destroy(dead);
+  MPI_Op_free(&earliest_op);
+  if (event_log) fclose(event_log);
+}
+
+int FixHsdem::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | PRE_EXCHANGE;
+}
+
+void FixHsdem::init()
+{
+  if (!atom->rmass_flag || !atom->radius_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Fix hsdem requires atom_style sphere");
+  if (domain->triclinic) error->all(FLERR, "Fix hsdem does not support triclinic boxes");
+  if (!(neighbor->skin > 0.0)) error->all(FLERR, "Fix hsdem needs a neighbor skin > 0");
+  wall_fixes.clear();
+  for (const auto &wall_id : wall_fix_ids) {
+    auto *wall = dynamic_cast<FixWallPkd *>(modify->get_fix_by_id(wall_id));
+    if (!wall) error->all(FLERR, "Fix hsdem: wall fix {} no longer exists", wall_id);
+    wall_fixes.push_back(wall);
+  }
+
+  // Ghosts must hold every atom that can reach a local one within a drift: contact distance
+  // plus both atoms' motion since the last re-neighboring (skin/2 each) and within the drift
+  // (skin/2 each). Without a pair style LAMMPS would ghost only the skin.
+  double rmax_local = 0.0, rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) rmax_local = std::max(rmax_local, atom->radius[i]);
+  MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double needed = 2.0 * rmax + 2.0 * neighbor->skin;
+  if (comm->cutghostuser < needed) comm->cutghostuser = needed;
+}
+
+void FixHsdem::setup(int)
+{
+  // atoms read from a restart or created since the last run start afresh
+  for (int i = 0; i < atom->nlocal; i++) dead[i] = 0;
+}
+
+void FixHsdem::grow_arrays(int nmax)
+{
+  memory->grow(x_at_neighboring, nmax, 3, "hsdem:x_at_neighboring");
+  memory->grow(dead, nmax, "hsdem:dead");
+}
+
+double FixHsdem::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * (3 * sizeof(double) + sizeof(int));
+}
+
+void FixHsdem::kick()
+{
+  const double dtf = 0.5 * update->dt * force->ftm2v;
+  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const double *rmass = atom->rmass, *radius = atom->radius;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double dtfm = dtf / rmass[i];
+    const double dtirotate = dtf / (pkddem::kHsdemInertiaFactor * rmass[i] * radius[i] * radius[i]);
+    for (int d = 0; d < 3; d++) {
+      v[i][d] += dtfm * f[i][d];
+      omega[i][d] += dtirotate * torque[i][d];
+    }
+  }
+}
+
+void FixHsdem::initial_integrate(int)
+{
+  kick();
+  comm->forward_comm(this);    // ghosts carry the kicked velocities and spins
+  drift(update->dt);
+}
+
+void FixHsdem::final_integrate()
+{
+  kick();
+}
+
+int FixHsdem::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  int m = 0;
+  double **v = atom->v, **omega = atom->omega;
+  for (int k = 0; k < n; k++) {
+    const int i = list[k];
+    for (int d = 0; d < 3; d++) buf[m++] = v[i][d];
+    for (int d = 0; d < 3; d++) buf[m++] = omega[i][d];
+  }
+  return m;
+}
+
+void FixHsdem::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  double **v = atom->v, **omega = atom->omega;
+  for (int i = first; i < first + n; i++) {
+    for (int d = 0; d < 3; d++) v[i][d] = buf[m++];
+    for (int d = 0; d < 3; d++) omega[i][d] = buf[m++];
+  }
+}
+
+// Whether a local atom may have a ghost copy on some rank (or a periodic image here): within
+// the ghost cutoff, plus what it moved since the ghosts were made, of a face that borders one.
+bool FixHsdem::shared_local(int i, double margin) const
+{
+  const double *x = atom->x[i];
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  for (int d = 0; d < 3; d++) {
+    if (x[d] - domain->sublo[d] < margin && (periodic[d] || domain->sublo[d] > domain->boxlo[d]))
+      return true;
+    if (domain->subhi[d] - x[d] < margin && (periodic[d] || domain->subhi[d] < domain->boxhi[d]))
+      return true;
+  }
+  return false;
+}
+
+// Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
+// closer than r_i + r_j + skin. Binned over local and ghost bodies; at least one local.
+void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies, double,
+                               std::vector<std::pair<int, int>> &pairs) const
+{
+  pairs.clear();
+  const int n = static_cast<int>(bodies.size());
+  if (n == 0) return;
+  double rmax = 0.0;
+  Vec3 lo = bodies[0].x, hi = bodies[0].x;
+  for (const auto &b : bodies) {
+    rmax = std::max(rmax, b.r);
+    lo = {std::min(lo.x, b.x.x), std::min(lo.y, b.x.y), std::min(lo.z, b.x.z)};
+    hi = {std::max(hi.x, b.x.x), std::max(hi.y, b.x.y), std::max(hi.z, b.x.z)};
+  }
+  const double skin = neighbor->skin;
+  const double cell = 2.0 * rmax + skin;
+  int dims[3];
+  const double span[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+  for (int d = 0; d < 3; d++)
+    dims[d] = std::max(1, std::min(1 << 10, static_cast<int>(span[d] / cell)));
+  for (int d = 0; d < 3; d++)
+    if (!(span[d] > 0.0)) dims[d] = 1;
+  std::unordered_map<long, std::vector<int>> grid;
+  auto cell_key = [&](int cx, int cy, int cz) {
+    return (static_cast<long>(cx) * dims[1] + cy) * dims[2] + cz;
+  };
+  std::vector<std::array<int, 3>> where(n);
+  for (int k = 0; k < n; k++) {
+    const double p[3] = {bodies[k].x.x - lo.x, bodies[k].x.y - lo.y, bodies[k].x.z - lo.z};
+    for (int d = 0; d < 3; d++)
+      where[k][d] = span[d] > 0.0 ? std::min(dims[d] - 1, static_cast<int>(p[d] / span[d] * dims[d])) : 0;
+    grid[cell_key(where[k][0], where[k][1], where[k][2])].push_back(k);
+  }
+  const int nlocal_bodies = nlocal_body_count;
+  for (int a = 0; a < nlocal_bodies; a++) {
+    const auto &c = where[a];
+    for (int dx = -1; dx <= 1; dx++)
+      for (int dy = -1; dy <= 1; dy++)
+        for (int dz = -1; dz <= 1; dz++) {
+          const int cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
+          if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2])
+            continue;
+          auto it = grid.find(cell_key(cx, cy, cz));
+          if (it == grid.end()) continue;
+          for (int b : it->second) {
+            if (b == a || (b < nlocal_bodies && b < a)) continue;
+            const double reach = bodies[a].r + bodies[b].r + skin;
+            if (pkddem::norm2(bodies[b].x - bodies[a].x) < reach * reach) pairs.emplace_back(a, b);
+          }
+        }
+  }
+}
+
+void FixHsdem::check_skin(double dt)
+{
+  // Every atom must stay within skin/2 of where it was at the last re-neighboring for the whole
+  // drift, so that ghosts and candidate pairs hold every possible contact.
+  double **x = atom->x, **v = atom->v;
+  double worst[2] = {0.0, 0.0};    // displacement since neighboring + drift, drift alone
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double since = std::sqrt(pkddem::norm2(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i])));
+    const double step = std::sqrt(pkddem::norm2(Vec3::load(v[i]))) * dt;
+    worst[0] = std::max(worst[0], since + step);
+    worst[1] = std::max(worst[1], step);
+  }
+  double all[2];
+  MPI_Allreduce(worst, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double half_skin = 0.5 * neighbor->skin;
+  if (all[1] > half_skin)
+    error->all(FLERR, "Fix hsdem: an atom moves {:.6g} in one step; the neighbor skin must be "
+               "at least {:.6g} (2 x the step's largest displacement), or the timestep smaller",
+               all[1], 2.0 * all[1]);
+  if (all[0] > half_skin)
+    error->all(FLERR, "Fix hsdem: an atom would be {:.6g} from where the neighbor lists were "
+               "built (skin/2 = {:.6g}); use 'neigh_modify delay 0 every 1 check yes' or a "
+               "skin of at least {:.6g}", all[0], half_skin, 2.0 * all[0]);
+}
+
+void FixHsdem::drift(double dt)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const int *mask = atom->mask;
+  if (neighbor->ago == 0)
+    for (int i = 0; i < nlocal; i++)
+      for (int d = 0; d < 3; d++) x_at_neighboring[i][d] = x[i][d];
+  check_skin(dt);
+
+  // bodies: the group's local atoms, then its ghosts
+  atom_of_body.clear();
+  body_of_atom.assign(nall, -1);
+  std::vector<HardSphere> bodies;
+  std::vector<int64_t> tags;
+  std::vector<char> shared;
+  const double margin = std::max({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]}) +
+      neighbor->skin;
+  for (int i = 0; i < nall; i++) {
+    if (i == nlocal) nlocal_body_count = static_cast<int>(bodies.size());
+    if (!(mask[i] & groupbit)) continue;
+    body_of_atom[i] = static_cast<int>(bodies.size());
+    atom_of_body.push_back(i);
+    bodies.push_back({Vec3::load(x[i]), Vec3::load(v[i]), Vec3::load(omega[i]), atom->rmass[i],
+                      atom->radius[i]});
+    tags.push_back(atom->tag[i]);
+    shared.push_back(i >= nlocal || shared_local(i, margin));
+  }
+  if (nall == nlocal) nlocal_body_count = static_cast<int>(bodies.size());
+  std::vector<std::pair<int, int>> pairs;
+  candidate_pairs(bodies, dt, pairs);
+
+  walls.clear();
+  for (auto *wall : wall_fixes)
+    walls.insert(walls.end(), wall->wall_specs().begin(), wall->wall_specs().end());
+  // the drift spans the step that has just begun: from t(n-1) to t(n)
+  const double t_start = update->atime + (update->ntimestep - 1 - update->atimestep) * dt;
+
+  HsdemDrift engine(options);
+  const bool started = engine.begin(dt, std::move(bodies), std::move(tags), std::move(shared),
+                                    pairs, walls.empty() ? nullptr : &walls, t_start);
+  int failed_here = started ? 0 : 1, failed_anywhere = 0;
+  MPI_Allreduce(&failed_here, &failed_anywhere, 1, MPI_INT, MPI_MAX, world);
+  if (failed_anywhere) {
+    if (!started) {
+      const auto &o = engine.overlaps().front();
+      if (o.j < 0)
+        error->one(FLERR, "Fix hsdem: atom {} overlaps wall {} by {:.6g} at step {} (overlap "
+                   "error; use overlap repel, adjust or ignore to go on)", o.tag_i, o.wall + 1,
+                   o.depth, update->ntimestep);
+      error->one(FLERR, "Fix hsdem: atoms {} and {} overlap by {:.6g} at step {} (overlap "
+                 "error; use overlap repel, adjust or ignore to go on)", o.tag_i, o.tag_j,
+                 o.depth, update->ntimestep);
+    }
+    error->all(FLERR, "Fix hsdem: atoms overlap at step {} (see the other rank's error)",
+               update->ntimestep);
+  }
+
+  run_events(engine);
+
+  // write back local atoms
+  const auto &final_state = engine.finish();
+  const auto &gone = engine.dead();
+  for (int k = 0; k < nlocal_body_count; k++) {
+    const int i = atom_of_body[k];
+    if (gone[k]) {
+      dead[i] = 1;
+      any_dead = true;
+      continue;
+    }
+    const HardSphere &b = final_state[k];
+    b.x.store(x[i]);
+    b.v.store(v[i]);
+    b.w.store(omega[i]);
+    atom->rmass[i] = b.m;
+    atom->radius[i] = b.r;
+  }
+  if (options.record) write_log(engine, t_start);
+  const auto c = engine.counts();
+  const double step_counts[5] = {static_cast<double>(c.collisions),
+                                 static_cast<double>(c.wall_collisions),
+                                 static_cast<double>(c.merges), static_cast<double>(c.overlaps),
+                                 static_cast<double>(c.collapse_events)};
+  for (int k = 0; k < 5; k++) counts_local[k] += step_counts[k];
+
+  // keep the next drift inside the skin: re-neighbor now if it could leave it
+  double reach_local = 0.0, reach = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double since = std::sqrt(pkddem::norm2(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i])));
+    reach_local = std::max(reach_local, since + 2.0 * std::sqrt(pkddem::norm2(Vec3::load(v[i]))) * dt);
+  }
+  int dead_local = any_dead ? 1 : 0, dead_anywhere = 0;
+  MPI_Allreduce(&reach_local, &reach, 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&dead_local, &dead_anywhere, 1, MPI_INT, MPI_MAX, world);
+  if (reach > 0.5 * neighbor->skin || dead_anywhere) next_reneighbor = update->ntimestep;
+}
+
+// The rank protocol: boundary events (those touching atoms that other ranks also hold) are
+// executed one at a time in the global event order, by the one rank that holds the earliest;
+// between them, each rank processes its interior events that come before it.
+void FixHsdem::run_events(HsdemDrift &engine)
+{
+  std::vector<double> message;
+  for (;;) {
+    HsdemEvent mine{INF, -1, -1, -1};
+    double key[KEY_SIZE] = {INF, 0, 0, 0, static_cast<double>(comm->me)};
+    if (engine.next_event(true, mine)) event_key(engine, mine, key);
+    double earliest[KEY_SIZE];
+    MPI_Allreduce(key, earliest, KEY_SIZE, MPI_DOUBLE, earliest_op, world);
+
+    int unsettled = 0;
+    if (earliest[0] == INF) {
+      unsettled = engine.process_interior_before(INF) ? 1 : 0;
+    } else {
+      unsettled = engine.process_interior_before(earliest[0], static_cast<int64_t>(earliest[1]),
+                                                 static_cast<int64_t>(earliest[2]),
+                                                 static_cast<int>(earliest[3])) ? 1 : 0;
+      // an interior event may have moved a body of this rank's own boundary event
+      HsdemEvent again{INF, -1, -1, -1};
+      double key_again[KEY_SIZE] = {INF, 0, 0, 0, static_cast<double>(comm->me)};
+      if (engine.next_event(true, again)) event_key(engine, again, key_again);
+      if (!std::equal(key, key + KEY_SIZE, key_again)) unsettled = 1;
+    }
+    int unsettled_anywhere = 0;
+    MPI_Allreduce(&unsettled, &unsettled_anywhere, 1, MPI_INT, MPI_MAX, world);
+    if (unsettled_anywhere) continue;
+    if (earliest[0] == INF) break;
+
+    const int winner = static_cast<int>(earliest[KEY_SIZE - 1]);
+    message.clear();
+    if (comm->me == winner) pack_event(engine, mine, message);
+    int size = static_cast<int>(message.size());
+    MPI_Bcast(&size, 1, MPI_INT, winner, world);
+    message.resize(size);
+    MPI_Bcast(message.data(), size, MPI_DOUBLE, winner, world);
+    apply_event(engine, message);
+  }
+  if (engine.failed()) error->one(FLERR, "Fix hsdem: {}", engine.error());
+}
+
+void FixHsdem::event_key(const HsdemDrift &engine, const HsdemEvent &ev, double *key) const
+{
+  const int64_t ti = engine.tag(ev.i);
+  const int64_t tj = ev.j >= 0 ? engine.tag(ev.j) : ti;
+  key[0] = ev.t;
+  key[1] = static_cast<double>(std::min(ti, tj));
+  key[2] = static_cast<double>(std::max(ti, tj));
+  key[3] = static_cast<double>(ev.wall);
+  key[4] = static_cast<double>(comm->me);
+}
+
+// Executes the event here and describes what changed for every rank: per body, its tag, the
+// time, whether it merged away, its new mass, radius, velocity and spin, the jump of its
+// position (a merged body moves to the centre of mass) and the tag of its partner.
+void FixHsdem::pack_event(HsdemDrift &engine, const HsdemEvent &ev, std::vector<double> &out)
+{
+  const int involved[2] = {ev.i, ev.j};
+  Vec3 before[2];
+  for (int k = 0; k < 2; k++) {
+    const int b = involved[k];
+    if (b < 0) continue;
+    before[k] = engine.body(b).x + (ev.t - engine.body_time(b)) * engine.body(b).v;
+  }
+  const std::vector<int> changed = engine.execute(ev);
+  for (int b : changed) {
+    const int which = (b == ev.i) ? 0 : 1;
+    const HardSphere &s = engine.body(b);
+    const int partner = (b == ev.i) ? ev.j : ev.i;
+    const Vec3 jump = s.x - before[which];
+    const double record[BODY_MESSAGE] = {
+        static_cast<double>(engine.tag(b)), engine.body_time(b),
+        static_cast<double>(engine.dead()[b]), s.m, s.r, s.v.x, s.v.y, s.v.z, s.w.x, s.w.y,
+        s.w.z, jump.x, jump.y, jump.z,
+        partner >= 0 ? static_cast<double>(engine.tag(partner)) : -1.0};
+    out.insert(out.end(), record, record + BODY_MESSAGE);
+  }
+  executed_here = changed;
+}
+
+// Every copy of a changed atom on this rank (ghosts, periodic images) takes the new state.
+void FixHsdem::apply_event(HsdemDrift &engine, const std::vector<double> &message)
+{
+  for (std::size_t at = 0; at + BODY_MESSAGE <= message.size(); at += BODY_MESSAGE) {
+    const double *r = &message[at];
+    const auto tag = static_cast<tagint>(r[0]);
+    const double t = r[1];
+    int i = atom->map(tag);
+    for (; i >= 0; i = atom->sametag[i]) {
+      const int k = body_of_atom[i];
+      if (k < 0) continue;
+      if (std::find(executed_here.begin(), executed_here.end(), k) != executed_here.end())
+        continue;
+      if (r[2] != 0.0) {
+        engine.kill_body(k);
+        continue;
+      }
+      HardSphere s = engine.body(k);
+      s.x = s.x + (t - engine.body_time(k)) * s.v + Vec3{r[11], r[12], r[13]};
+      s.v = {r[5], r[6], r[7]};
+      s.w = {r[8], r[9], r[10]};
+      s.m = r[3];
+      s.r = r[4];
+      engine.set_body(k, s, t, nearest_copy(engine, static_cast<tagint>(r[14]), s.x));
+    }
+  }
+  executed_here.clear();
+}
+
+// The copy of atom `tag` nearest to x here (the partner across a periodic face), or -1.
+int FixHsdem::nearest_copy(const HsdemDrift &engine, tagint tag, const Vec3 &x) const
+{
+  if (tag < 0) return -1;
+  int best = -1;
+  double best_d2 = INF;
+  for (int i = atom->map(tag); i >= 0; i = atom->sametag[i]) {
+    const int k = body_of_atom[i];
+    if (k < 0) continue;
+    const double d2 = pkddem::norm2(engine.body(k).x - x);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = k;
+    }
+  }
+  return best;
+}
+
+// Atoms merged away in this step leave before the exchange of this (forced) re-neighboring.
+void FixHsdem::pre_exchange()
+{
+  int removed_local = 0;
+  if (any_dead) {
+    for (int i = atom->nlocal - 1; i >= 0; i--)
+      if (dead[i]) {
+        remove_local_atom(i);
+        removed_local++;
+      }
+    any_dead = false;
+  }
+  bigint removed_here = removed_local, removed = 0;
+  MPI_Allreduce(&removed_here, &removed, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (removed == 0) return;
+  atom->natoms -= removed;
+  if (atom->map_style != Atom::MAP_NONE) {
+    atom->nghost = 0;
+    atom->map_init();
+    atom->map_set();
+  }
+}
+
+// Removes local atom i by moving the last local atom into its place: every per-atom array the
+// atom style registers, the custom ones of fix property/atom, and those of fixes.
+void FixHsdem::remove_local_atom(int i)
+{
+  const int last = atom->nlocal - 1;
+  if (i != last) {
+    for (const auto &field : atom->peratom) {
+      if (field.cols < 0) continue;    // variable length (topology): not in sphere styles
+      const int cols = field.cols == 0 ? 1 : field.cols;
+      if (field.datatype == Atom::DOUBLE) {
+        if (field.cols == 0) {
+          double *a = *static_cast<double **>(field.address);
+          if (a) a[i] = a[last];
+        } else {
+          double **a = *static_cast<double ***>(field.address);
+          if (a) std::copy(a[last], a[last] + cols, a[i]);
+        }
+      } else if (field.datatype == Atom::INT) {
+        if (field.cols == 0) {
+          int *a = *static_cast<int **>(field.address);
+          if (a) a[i] = a[last];
+        } else {
+          int **a = *static_cast<int ***>(field.address);
+          if (a) std::copy(a[last], a[last] + cols, a[i]);
+        }
+      } else if (field.datatype == Atom::BIGINT) {
+        if (field.cols == 0) {
+          bigint *a = *static_cast<bigint **>(field.address);
+          if (a) a[i] = a[last];
+        } else {
+          bigint **a = *static_cast<bigint ***>(field.address);
+          if (a) std::copy(a[last], a[last] + cols, a[i]);
+        }
+      }
+    }
+    for (int k = 0; k < atom->nivector; k++)
+      if (atom->ivector[k]) atom->ivector[k][i] = atom->ivector[k][last];
+    for (int k = 0; k < atom->ndvector; k++)
+      if (atom->dvector[k]) atom->dvector[k][i] = atom->dvector[k][last];
+    for (int k = 0; k < atom->niarray; k++)
+      if (atom->iarray[k])
+        std::copy(atom->iarray[k][last], atom->iarray[k][last] + atom->icols[k], atom->iarray[k][i]);
+    for (int k = 0; k < atom->ndarray; k++)
+      if (atom->darray[k])
+        std::copy(atom->darray[k][last], atom->darray[k][last] + atom->dcols[k], atom->darray[k][i]);
+    for (int k = 0; k < atom->nextra_grow; k++)
+      modify->fix[atom->extra_grow[k]]->copy_arrays(last, i, 1);
+  }
+  atom->nlocal--;
+}
+
+// 1 collisions, 2 wall collisions, 3 merges, 4 overlaps found, 5 collapse events: totals since
+// the fix was defined (carried through restart files).
+double FixHsdem::compute_vector(int n)
+{
+  double all = 0.0;
+  MPI_Allreduce(&counts_local[n], &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all + counts_restart[n];
+}
+
+void FixHsdem::write_restart(FILE *fp)
+{
+  double totals[5];
+  MPI_Allreduce(counts_local, totals, 5, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 5; k++) totals[k] += counts_restart[k];
+  if (comm->me == 0) {
+    const int size = 5 * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(totals, sizeof(double), 5, fp);
+  }
+}
+
+void FixHsdem::restart(char *buf)
+{
+  const auto *totals = reinterpret_cast<const double *>(buf);
+  for (int k = 0; k < 5; k++) {
+    counts_restart[k] = totals[k];
+    counts_local[k] = 0.0;
+  }
+}
+
+// This step's collisions from every rank, in time order, one line each (rank 0 writes).
+void FixHsdem::write_log(const HsdemDrift &engine, double t_start)
+{
+  constexpr int FIELDS = 6;
+  std::vector<double> mine;
+  for (const auto &r : engine.records()) {
+    const double row[FIELDS] = {r.t, static_cast<double>(r.tag_i), static_cast<double>(r.tag_j),
+                                static_cast<double>(r.wall), static_cast<double>(r.kind), r.speed};
+    mine.insert(mine.end(), row, row + FIELDS);
+  }
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+  std::vector<double> all(comm->me == 0 ? offsets.back() + counts.back() : 0);
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+              MPI_DOUBLE, 0, world);
+  if (comm->me != 0 || !event_log) return;
+  const int n = static_cast<int>(all.size()) / FIELDS;
+  std::vector<int> order(n);
+  for (int k = 0; k < n; k++) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::lexicographical_compare(&all[FIELDS * a], &all[FIELDS * a] + 4, &all[FIELDS * b],
+                                        &all[FIELDS * b] + 4);
+  });
+  static const char *kinds[] = {"bounce", "merge", "wall"};
+  for (int k : order) {
+    const double *r = &all[FIELDS * k];
+    const int kind = static_cast<int>(r[4]);
+    fprintf(event_log, "%ld %.17g %s %ld %ld %.9g\n", static_cast<long>(update->ntimestep),
+            t_start + r[0], kinds[kind], static_cast<long>(r[1]),
+            kind == 2 ? static_cast<long>(r[3]) + 1 : static_cast<long>(r[2]), r[5]);
+  }
+  fflush(event_log);
+}

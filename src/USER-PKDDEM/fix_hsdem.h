@@ -1,0 +1,79 @@
+/* pkddem: fix hsdem, hard-sphere event collisions in the leapfrog drift. The LAMMPS adapter
+   around core/hard_sphere.h and core/hsdem_drift.h: kicks, gathers local and ghost spheres,
+   runs the event-driven drift with the ranks kept in step (see docs/fix_hsdem.md), and writes
+   the result back. */
+#ifndef LMP_FIX_HSDEM_H
+#define LMP_FIX_HSDEM_H
+
+#include "fix.h"
+
+#include "core/hsdem_drift.h"
+
+#include <mpi.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixHsdem : public Fix {
+ public:
+  FixHsdem(class LAMMPS *, int, char **);
+  ~FixHsdem() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void pre_exchange() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  void grow_arrays(int) override;
+  double memory_usage() override;
+
+ private:
+  pkddem::HsdemDrift::Options options;
+  MPI_Op earliest_op;    // the earliest event over ranks (lexicographic key)
+  std::vector<std::string> wall_fix_ids;
+  std::vector<class FixWallPkd *> wall_fixes;
+  std::vector<pkddem::WallSpec> walls;    // all the wall fixes' walls, in order
+
+  double **x_at_neighboring;    // per atom: position at the last re-neighboring
+  int *dead;                    // per atom: merged away in this step, deleted in pre_exchange
+  bool any_dead;
+
+  // collisions, wall collisions, merges, overlaps, collapse events: this rank's since the fix
+  // was defined, and the totals read from a restart file
+  double counts_local[5], counts_restart[5];
+
+  // this step's bodies: group atoms, local then ghost
+  std::vector<int> atom_of_body;
+  std::vector<int> body_of_atom;    // -1 where the atom is no body
+  int nlocal_body_count;
+  std::vector<int> executed_here;    // bodies the last event changed on this rank
+
+  void kick();
+  void check_skin(double dt);
+  void drift(double dt);
+  void candidate_pairs(const std::vector<pkddem::HardSphere> &bodies, double dt,
+                       std::vector<std::pair<int, int>> &pairs) const;
+  bool shared_local(int i, double margin) const;
+  void run_events(pkddem::HsdemDrift &engine);
+  void event_key(const pkddem::HsdemDrift &engine, const pkddem::HsdemEvent &ev,
+                 double *key) const;
+  void pack_event(pkddem::HsdemDrift &engine, const pkddem::HsdemEvent &ev,
+                  std::vector<double> &out);
+  void apply_event(pkddem::HsdemDrift &engine, const std::vector<double> &message);
+  int nearest_copy(const pkddem::HsdemDrift &engine, tagint tag, const pkddem::Vec3 &x) const;
+  void remove_local_atom(int i);
+  void write_log(const pkddem::HsdemDrift &engine, double t_start);
+  FILE *event_log;    // rank 0's per-event log (keyword log), or null
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

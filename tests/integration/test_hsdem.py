@@ -1,0 +1,486 @@
+"""fix hsdem in real decks (issue 4): two-body collisions against the seed's formulas, worked
+here in numpy; conservation; Newton's cradle; tunnelling; merging; Haff's law; 1 vs 2 ranks;
+restart; malformed commands.
+
+The formulas (seed, "HSDEM: Collision Resolution"): r = x2 - x1, n = r/|r|, v = v2 - v1,
+s1 = R1 n, s2 = -R2 n, sigma_i = w_i x s_i, u = v + sigma_2 - sigma_1, u_n = (u.n) n,
+u_t = u - u_n, beta = 2/7, I_i = 2/5 m_i R_i^2, mu = m1 m2 / M:
+  v1' = v1 + m2/M [(1 + en) u_n + beta (1 - et) u_t],   v2' = v2 - m1/M [...],
+  w1' = w1 + beta mu/I1 (1 - et) (s1 x u),            w2' = w2 - beta mu/I2 (1 - et) (s2 x u).
+"""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import pkdtest  # noqa: E402
+
+BETA = 2.0 / 7.0
+
+
+def seed_bounce(x1, x2, v1, v2, w1, w2, m1, m2, R1, R2, en, et):
+    r = x2 - x1
+    n = r / np.linalg.norm(r)
+    s1, s2 = R1 * n, -R2 * n
+    u = (v2 - v1) + np.cross(w2, s2) - np.cross(w1, s1)
+    un = u.dot(n) * n
+    ut = u - un
+    M, mu = m1 + m2, m1 * m2 / (m1 + m2)
+    I1, I2 = 0.4 * m1 * R1**2, 0.4 * m2 * R2**2
+    J = (1 + en) * un + BETA * (1 - et) * ut
+    return (v1 + m2 / M * J, v2 - m1 / M * J,
+            w1 + BETA * mu / I1 * (1 - et) * np.cross(s1, u),
+            w2 - BETA * mu / I2 * (1 - et) * np.cross(s2, u))
+
+
+def contact_time(x1, x2, v1, v2, d):
+    r, v = x2 - x1, v2 - v1
+    a, b, c = v.dot(v), r.dot(v), r.dot(r) - d * d
+    return (-b - math.sqrt(b * b - a * c)) / a
+
+
+HEAD = """\
+units lj
+atom_style sphere
+atom_modify map array
+boundary {boundary}
+comm_modify vel yes
+region box block {lo} {hi} {lo} {hi} {lo} {hi}
+create_box 1 box
+"""
+
+DUMP = "write_dump all custom {name}.dump id x y z vx vy vz omegax omegay omegaz mass radius " \
+       "modify format float %.17g\n"
+
+
+def two_body_deck(s, en, et, steps, dt, extra=""):
+    lines = [HEAD.format(boundary="f f f", lo=-10, hi=10)]
+    s = [tuple(np.asarray(q, dtype=float).tolist() if np.ndim(q) else float(q) for q in b)
+         for b in s]
+    for k, (x, v, w, m, R) in enumerate(s, start=1):
+        lines.append(f"create_atoms 1 single {x[0]!r} {x[1]!r} {x[2]!r}\n"
+                     f"set atom {k} diameter {2 * R!r}\nset atom {k} mass {m!r}\n"
+                     f"velocity all set 0 0 0\n")
+    for k, (x, v, w, m, R) in enumerate(s, start=1):
+        lines.append(f"group a{k} id {k}\nvelocity a{k} set {v[0]!r} {v[1]!r} {v[2]!r}\n"
+                     f"set atom {k} omega {w[0]!r} {w[1]!r} {w[2]!r}\n")
+    lines.append(f"neighbor 1.0 bin\nneigh_modify delay 0 every 1 check yes\n"
+                 f"fix hs all hsdem en {en} et {et} {extra}\ntimestep {dt!r}\n"
+                 f"thermo_style custom step f_hs[1] f_hs[3]\nrun {steps}\n"
+                 f'print "PKD collisions $(f_hs[1])"\nprint "PKD merges $(f_hs[3])"\n'
+                 f'print "PKD natoms $(atoms)"\n' + DUMP.format(name="final"))
+    return "".join(lines)
+
+
+def final_rows(r):
+    atoms = pkdtest.read_atoms(r.workdir / "final.dump")
+    out = {}
+    for k, a in atoms.items():
+        out[k] = dict(x=np.array([a["x"], a["y"], a["z"]]), v=np.array([a["vx"], a["vy"], a["vz"]]),
+                      w=np.array([a["omegax"], a["omegay"], a["omegaz"]]), m=a["mass"], R=a["radius"])
+    return out
+
+
+def test_two_body_against_seed_formulas():
+    """Oblique collisions of unequal spheres with spins, for en, et over their ranges: final
+    velocities and spins equal the seed's formulas to 1e-12 relative (a dozen flops of
+    round-off on O(1) numbers), positions are the straight flights before and after the
+    contact time from the quadratic."""
+    x1, x2 = np.array([0.0, 0.0, 0.0]), np.array([3.0, 0.7, -0.4])
+    v1, v2 = np.array([1.2, 0.1, 0.0]), np.array([-0.8, -0.3, 0.2])
+    w1, w2 = np.array([0.5, -1.0, 2.0]), np.array([-1.5, 0.3, 0.8])
+    m1, m2, R1, R2 = 1.3, 0.7, 0.6, 0.45
+    dt, steps = 0.01, 300
+    T = dt * steps
+    worst = 0.0
+    for en, et in ((1.0, 1.0), (0.8, 0.5), (0.5, 0.0), (1.0, -1.0), (0.3, -0.6)):
+        r = pkdtest.run(two_body_deck([(x1, v1, w1, m1, R1), (x2, v2, w2, m2, R2)], en, et,
+                                      steps, dt), f"hsdem/two_body_{en}_{et}")
+        assert r["collisions"] == 1, f"en {en} et {et}: {r['collisions']} collisions"
+        a = final_rows(r)
+        tc = contact_time(x1, x2, v1, v2, R1 + R2)
+        xa, xb = x1 + v1 * tc, x2 + v2 * tc
+        V1, V2, W1, W2 = seed_bounce(xa, xb, v1, v2, w1, w2, m1, m2, R1, R2, en, et)
+        for got, want in ((a[1]["v"], V1), (a[2]["v"], V2), (a[1]["w"], W1), (a[2]["w"], W2),
+                          (a[1]["x"], xa + V1 * (T - tc)), (a[2]["x"], xb + V2 * (T - tc))):
+            err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
+            worst = max(worst, err)
+            assert err < 1e-12, f"en {en} et {et}: {got} vs {want} ({err:.3g})"
+        # conservation: momentum; angular momentum about an arbitrary point
+        P0 = m1 * v1 + m2 * v2
+        P1 = a[1]["m"] * a[1]["v"] + a[2]["m"] * a[2]["v"]
+        q = np.array([0.3, -2.0, 5.0])
+        L = lambda x, v, w, m, R: m * np.cross(x - q, v) + 0.4 * m * R * R * w
+        L0 = L(x1, v1, w1, m1, R1) + L(x2, v2, w2, m2, R2)
+        L1 = sum(L(a[k]["x"], a[k]["v"], a[k]["w"], a[k]["m"], a[k]["R"]) for k in (1, 2))
+        assert np.abs(P1 - P0).max() < 1e-13, f"momentum {P1 - P0}"
+        assert np.abs(L1 - L0).max() < 1e-12, f"angular momentum {L1 - L0}"
+        if en == 1.0 and abs(et) == 1.0:
+            K = lambda v, w, m, R: 0.5 * m * v.dot(v) + 0.2 * m * R * R * w.dot(w)
+            K0 = K(v1, w1, m1, R1) + K(v2, w2, m2, R2)
+            K1 = sum(K(a[k]["v"], a[k]["w"], a[k]["m"], a[k]["R"]) for k in (1, 2))
+            pkdtest.assert_close(K1, K0, 1e-13, f"kinetic energy en 1 et {et}")
+    return f"5 (en, et) pairs; largest deviation {worst:.2g}"
+
+
+def cradle_deck(n, nprocs_split=False):
+    lines = [HEAD.format(boundary="f f f", lo=-2, hi=2 * n + 4)]
+    for k in range(n):
+        lines.append(f"create_atoms 1 single {2.0 * k!r} 0 0\n")
+    lines.append("set group all diameter 2.0\nset group all mass 1.0\n"
+                 "velocity all set 0 0 0\ngroup first id 1\nvelocity first set 1.0 0 0\n"
+                 "neighbor 0.5 bin\nneigh_modify delay 0 every 1 check yes\n"
+                 "fix hs all hsdem en 1 et 1\ntimestep 0.1\nrun 20\n"
+                 'print "PKD collisions $(f_hs[1])"\n' + DUMP.format(name="final"))
+    return "".join(lines)
+
+
+def test_newtons_cradle():
+    """Five equal spheres touching in a row, the first moving at 1: elastic collisions pass the
+    velocity down the row in four zero-time events; the last leaves at 1, the others rest."""
+    notes = []
+    for nprocs in (1, 2):
+        r = pkdtest.run(cradle_deck(5), f"hsdem/cradle_np{nprocs}", nprocs=nprocs)
+        a = final_rows(r)
+        for k in range(1, 5):
+            assert np.abs(a[k]["v"]).max() < 1e-12, f"np {nprocs}: sphere {k} moves {a[k]['v']}"
+        assert abs(a[5]["v"][0] - 1.0) < 1e-12, f"np {nprocs}: last sphere {a[5]['v']}"
+        notes.append(f"np {nprocs}: {int(r['collisions'])} collisions")
+    return ", ".join(notes)
+
+
+def test_tunnelling_pair_collides():
+    """Two spheres of diameter 0.2 closing at 6 per unit time with h = 0.1: they would pass
+    through each other (0.6 per step against a contact distance of 0.2) under a soft contact
+    law's step; here they collide and separate. The skin must cover a step's motion: with a too
+    small skin the run stops with an ERROR naming the skin needed."""
+    deck = lambda skin: (HEAD.format(boundary="f f f", lo=-10, hi=10) +
+                         "create_atoms 1 single -1.05 0 0\ncreate_atoms 1 single 1.05 0 0\n"
+                         "set group all diameter 0.2\nset group all mass 1.0\n"
+                         "group a id 1\ngroup b id 2\nvelocity a set 3 0 0\nvelocity b set -3 0 0\n"
+                         f"neighbor {skin} bin\nneigh_modify delay 0 every 1 check yes\n"
+                         "fix hs all hsdem\ntimestep 0.1\nrun 10\n"
+                         'print "PKD collisions $(f_hs[1])"\n' + DUMP.format(name="final"))
+    r = pkdtest.run(deck(0.7), "hsdem/tunnel")
+    a = final_rows(r)
+    assert r["collisions"] == 1
+    assert a[1]["v"][0] == -3.0 and a[2]["v"][0] == 3.0, (a[1]["v"], a[2]["v"])
+    assert a[1]["x"][0] < a[2]["x"][0], "they passed through each other"
+    bad = pkdtest.run(deck(0.3), "hsdem/tunnel_small_skin", check=False)
+    msg = bad.error_text() or ""
+    assert bad.returncode != 0 and "skin" in msg and "0.6" in msg, msg or bad.output[-800:]
+    return "bounced at full speed; small skin refused: " + msg[:120]
+
+
+def merge_deck(outcome, speed, spin=0.0, G="G 1.0"):
+    return two_body_deck([(np.array([-1.0, 0.05, 0.0]), np.array([speed, 0.0, 0.0]),
+                           np.array([0.0, 0.0, spin]), 1.0, 0.5),
+                          (np.array([1.0, -0.05, 0.0]), np.array([-speed, 0.1, 0.0]),
+                           np.array([0.2, 0.0, 0.0]), 2.0, 0.6)],
+                         0.5, 0.5, 100, 0.02, f"outcome {outcome} {G}")
+
+
+def test_merge_conserves():
+    r = pkdtest.run(merge_deck("merge", 0.5), "hsdem/merge")
+    assert r["natoms"] == 1 and r["merges"] == 1, (r["natoms"], r["merges"])
+    a = final_rows(r)
+    (k, s), = a.items()
+    assert k == 1, f"the merged atom keeps the lower ID, not {k}"
+    m1, m2 = 1.0, 2.0
+    pkdtest.assert_close(s["m"], 3.0, 1e-15, "merged mass")
+    pkdtest.assert_close(s["R"], (0.5**3 + 0.6**3) ** (1 / 3), 1e-14, "merged radius (volume)")
+    P0 = m1 * np.array([0.5, 0, 0]) + m2 * np.array([-0.5, 0.1, 0])
+    assert np.abs(s["m"] * s["v"] - P0).max() < 1e-14, f"momentum {s['m'] * s['v']} vs {P0}"
+    # angular momentum about the origin: orbital of both + spins, against the merged body's
+    T = 2.0
+    x1 = np.array([-1.0, 0.05, 0.0]) + T * np.array([0.5, 0, 0])
+    x2 = np.array([1.0, -0.05, 0.0]) + T * np.array([-0.5, 0.1, 0])
+    L0 = (m1 * np.cross(x1, [0.5, 0, 0]) + m2 * np.cross(x2, [-0.5, 0.1, 0]) +
+          0.4 * m2 * 0.36 * np.array([0.2, 0, 0]))
+    L1 = s["m"] * np.cross(s["x"], s["v"]) + 0.4 * s["m"] * s["R"] ** 2 * s["w"]
+    assert np.abs(L1 - L0).max() < 1e-13, f"angular momentum {L1} vs {L0}"
+    return "mass, momentum, angular momentum conserved; volume radius"
+
+
+def test_merge_escape_threshold():
+    """merge/escape 1: v_esc = sqrt(2 G M / (R1 + R2)) = sqrt(6 / 1.1) = 2.335 for G = 1; the
+    impact speed here is |v2 - v1| = sqrt((2s)^2 + 0.01). Below: merge; above: bounce. A merged
+    spin above sqrt(G M / R^3) also bounces."""
+    vesc = math.sqrt(2 * 1.0 * 3.0 / 1.1)
+    s_below = 0.5 * math.sqrt((0.97 * vesc) ** 2 - 0.01)
+    s_above = 0.5 * math.sqrt((1.03 * vesc) ** 2 - 0.01)
+    below = pkdtest.run(merge_deck("merge/escape 1.0", s_below), "hsdem/escape_below")
+    above = pkdtest.run(merge_deck("merge/escape 1.0", s_above), "hsdem/escape_above")
+    assert below["merges"] == 1 and below["natoms"] == 1, below.values
+    assert above["merges"] == 0 and above["natoms"] == 2, above.values
+    spinning = pkdtest.run(merge_deck("merge/escape 1.0", 0.3 * vesc, spin=40.0),
+                           "hsdem/escape_spin")
+    assert spinning["merges"] == 0 and spinning["natoms"] == 2, spinning.values
+    return f"v_esc {vesc:.4f}: 0.97 v_esc merges, 1.03 v_esc bounces, fast spin bounces"
+
+
+GAS = HEAD.format(boundary="p p p", lo=0, hi="{L}") + """\
+lattice sc {spacing}
+create_atoms 1 box
+set group all diameter 1.0
+set group all mass 1.0
+velocity all create 1.0 {seed} loop geom dist gaussian mom yes rot no
+neighbor 1.0 bin
+neigh_modify delay 0 every 1 check yes
+fix hs all hsdem en {en} et 1
+timestep {dt}
+compute ke all ke
+variable T equal c_ke*2.0/3.0/atoms
+thermo_style custom step time c_ke f_hs[1]
+thermo_modify norm no format float %.17g
+thermo {every}
+"""
+
+
+def gas_run(name, en, steps, dt=0.02, cells=8, nprocs=1, seed=8841, every=50, equilibrate=0,
+            extra=""):
+    """A gas from a simple cubic lattice of spacing 1.6 (packing fraction 0.128), cells^3
+    spheres of diameter 1 in a periodic box, Maxwellian velocities at T = 1; `equilibrate`
+    elastic steps first (the lattice's order relaxes), then `steps` with en. Returns the run and
+    the thermo rows (step, time, kinetic energy, collisions) of the second stage."""
+    spacing = 1.6
+    deck = GAS.format(L=repr(cells * spacing), spacing=repr(spacing ** -3),
+                      en=1.0 if equilibrate else en, dt=dt, seed=seed, every=every)
+    deck += extra
+    if equilibrate:
+        deck += (f"run {equilibrate}\nunfix hs\nfix hs all hsdem en {en} et 1\n"
+                 "thermo_style custom step time c_ke f_hs[1]\n"
+                 "thermo_modify norm no format float %.17g\n")
+    deck += f'print "PKD_STAGE"\nrun {steps}\n' + \
+        'print "PKD collisions $(f_hs[1])"\nprint "PKD ke $(c_ke:%.17g)"\n' + DUMP.format(name="final")
+    r = pkdtest.run(deck, name, nprocs=nprocs, timeout=900)
+    rows = []
+    text = r.output.split("PKD_STAGE")[-1]
+    for line in text.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[0].isdigit():
+            try:
+                rows.append([float(p) for p in parts])
+            except ValueError:
+                pass
+    return r, np.array(rows)
+
+
+def test_elastic_gas_conserves_energy():
+    r, rows = gas_run("hsdem/gas_elastic", 1.0, 500)
+    ke = rows[:, 2]
+    drift = np.abs(ke - ke[0]).max() / ke[0]
+    assert rows[-1, 3] > 1000, f"only {rows[-1, 3]} collisions"
+    assert drift < 1e-12, f"kinetic energy changed by {drift:.3g}"
+    return f"{int(rows[-1, 3])} collisions, energy constant to {drift:.2g}"
+
+
+def test_haff_law():
+    """Free cooling, en = 0.9, smooth spheres (et = 1), packing 0.12. Kinetic theory (derived
+    in docs/fix_hsdem.md): each collision loses (1 - en^2) T on average, so
+    dT/dt = -(1 - en^2) omega T / 3 with the collision rate per particle omega ~ sqrt(T), hence
+    T = T0 / (1 + t/t0)^2 with t0 = 6 / ((1 - en^2) omega0). omega0 is measured from the
+    collision count (omega / sqrt(T), constant to within 5% over the run as the theory assumes),
+    not taken from Enskog's chi. After 300 elastic steps relax the lattice, the run lasts about
+    4.5 t0 (T falls to ~1/25), short of the clustering instability at this size; the measured
+    T follows Haff within 5% (the scatter of 1728 spheres' kinetic energy is ~2%)."""
+    en = 0.9
+    r, rows = gas_run("hsdem/haff", en, 3000, cells=12, every=30, equilibrate=300)
+    t, ke, ncoll = rows[:, 1] - rows[0, 1], rows[:, 2], rows[:, 3]
+    n_atoms = 1728
+    # collision rate per particle over blocks of 150 steps (about 1000 collisions even at the
+    # end: 3% counting noise), against sqrt(T) at the block's middle
+    b = slice(None, None, 5)
+    tb, kb, nb = t[b], ke[b], ncoll[b]
+    omega = 2.0 * np.diff(nb) / (n_atoms * np.diff(tb))
+    ratio = omega / np.sqrt(0.5 * (kb[1:] + kb[:-1]) / kb[0])
+    spread = ratio.std() / ratio.mean()
+    assert spread < 0.05, f"collision rate not proportional to sqrt(T): spread {spread:.3g}"
+    omega0 = ratio.mean()
+    t0 = 6.0 / ((1 - en**2) * omega0)
+    haff = ke[0] / (1 + t / t0) ** 2
+    dev = np.abs(ke / haff - 1).max()
+    assert t[-1] > 1.5 * t0, f"run too short: t {t[-1]} vs t0 {t0}"
+    assert dev < 0.05, f"largest deviation from Haff's law {dev:.3g}"
+    return f"t0 {t0:.3g}, run to {t[-1] / t0:.2g} t0, T/T0 {ke[-1] / ke[0]:.3g}, max deviation {dev:.2g}"
+
+
+STATE_DECK = """\
+units lj
+atom_style sphere
+atom_modify map array
+boundary p p p
+comm_modify vel yes
+{read}
+neighbor 1.0 bin
+neigh_modify delay 0 every 1 check yes
+fix hs all hsdem en 0.8 et 0.5 log events.log
+timestep 0.02
+{extra}
+run {steps}
+print "PKD collisions $(f_hs[1])"
+""" + DUMP.format(name="final")
+
+
+def gas_state(nprocs, steps, name, extra="", read=None):
+    """The gas of gas_run (125 spheres), read from one data file so that atom IDs do not depend
+    on the rank count, with rough inelastic collisions (et = 0.5: spins matter)."""
+    data = pkdtest.WORK / "hsdem" / "gas125.data"
+    if not data.exists():
+        deck = GAS.format(L=repr(5 * 1.6), spacing=repr(1.6 ** -3), en=1.0, dt=0.02, seed=8841,
+                          every=50) + f"run 50\nwrite_data {data}\n"
+        pkdtest.run(deck, "hsdem/gas125_data")
+    read = read or f"read_data {data}"
+    return pkdtest.run(STATE_DECK.format(read=read, extra=extra, steps=steps), name,
+                       nprocs=nprocs)
+
+
+def max_state_diff(a, b):
+    return max(max(np.abs(a[k][q] - b[k][q]).max() for q in ("x", "v", "w")) for k in a)
+
+
+def test_rank_invariance_and_restart():
+    """A gas in a periodic box: collisions across the rank boundary and the periodic faces.
+    1 and 2 ranks make the same collisions and reach the same state to round-off. Round-off
+    grows in a gas (each collision amplifies a difference in impact parameter), so its size is
+    measured: the same run with one atom moved by 1e-14 differs by d_round; 1 vs 2 ranks must
+    differ by no more than 100 d_round (or 1e-12). The restart round trip (N, write_restart,
+    read_restart in a new process, N) matches the 2N run to the same bound."""
+    steps = 300
+    one = gas_state(1, steps, "hsdem/state1")
+    two = gas_state(2, steps, "hsdem/state2")
+    nudged = gas_state(1, steps, "hsdem/state_nudged",
+                       extra="group one id 1\ndisplace_atoms one move 1e-14 0 0 units box")
+    a, b, c = final_rows(one), final_rows(two), final_rows(nudged)
+    d_round = max_state_diff(a, c)
+    bound = max(1e-12, 100 * d_round)
+    assert one["collisions"] == two["collisions"], (one["collisions"], two["collisions"])
+    d12 = max_state_diff(a, b)
+    assert d12 <= bound, f"1 vs 2 ranks differ by {d12:.3g} > {bound:.3g}"
+    # the same sequence of collisions: the per-event logs list the same events in the same order
+    log = lambda r: [line.split() for line in (r.workdir / "events.log").read_text().splitlines()
+                     if not line.startswith("#")]
+    la, lb = log(one), log(two)
+    assert len(la) == one["collisions"], f"log has {len(la)} lines for {one['collisions']}"
+    assert [e[:1] + e[2:5] for e in la] == [e[:1] + e[2:5] for e in lb], \
+        "1 and 2 ranks logged different collision sequences"
+    dt_max = max(abs(float(x[1]) - float(y[1])) for x, y in zip(la, lb))
+    assert dt_max <= bound, f"collision times differ by {dt_max:.3g}"
+    notes = [f"{int(one['collisions'])} collisions on 1 and 2 ranks, states differ by {d12:.2g}"
+             f" (round-off sensitivity {d_round:.2g})"]
+    half = pkdtest.WORK / "hsdem" / "state_half.restart"
+    for nprocs in (1, 2):
+        pkdtest.run(STATE_DECK.format(read=f"read_data {pkdtest.WORK / 'hsdem' / 'gas125.data'}",
+                                      extra="", steps=steps // 2) + f"write_restart {half}\n",
+                    f"hsdem/state_first_np{nprocs}", nprocs=nprocs)
+        second = gas_state(nprocs, steps // 2, f"hsdem/state_second_np{nprocs}",
+                           read=f"read_restart {half}")
+        full = a if nprocs == 1 else b
+        d = max_state_diff(full, final_rows(second))
+        assert d <= bound, f"restart on {nprocs} rank(s) differs by {d:.3g} > {bound:.3g}"
+        assert second["collisions"] == one["collisions"], \
+            f"collision count carried through restart: {second['collisions']} vs {one['collisions']}"
+        notes.append(f"restart np {nprocs}: {d:.2g}")
+    return "; ".join(notes)
+
+
+WALL_DECK = HEAD.format(boundary="f f f", lo=-5, hi=5) + """\
+create_atoms 1 single 0.3 -0.2 1.0
+set group all diameter 0.5
+set group all mass 2.0
+velocity all set 0.4 0.1 -2.0
+neighbor 0.5 bin
+neigh_modify delay 0 every 1 check yes
+fix floor all wall/pkd plane origin 0 0 0 orient 0 0 1 {motion} {material}
+fix hs all hsdem en {en} walls floor
+timestep 0.01
+run 100
+print "PKD walls $(f_hs[2])"
+""" + DUMP.format(name="final")
+
+
+def test_hard_walls():
+    """A sphere (radius 0.25) hits a plane wall: the normal velocity relative to the wall is
+    reversed and scaled by en (the wall's own en when it gives one), the tangential part kept
+    (smooth, et = 1); the contact time and final position follow from straight flights. Same
+    for a wall moving at w toward the sphere: v_n' = w + en (w - v_n)."""
+    notes = []
+    for name, motion, material, en, w in (("still", "", "", 0.8, 0.0),
+                                         ("wall_en", "", "en 0.5", 0.9, 0.0),
+                                         ("moving", "velocity 0 0 0.3", "", 0.7, 0.3)):
+        r = pkdtest.run(WALL_DECK.format(motion=motion, material=material, en=en),
+                        f"hsdem/wall_{name}")
+        e = 0.5 if material else en
+        assert r["walls"] == 1, f"{name}: {r['walls']} wall collisions"
+        a = final_rows(r)[1]
+        vz = w + e * (w - (-2.0))
+        assert np.abs(a["v"] - np.array([0.4, 0.1, vz])).max() < 1e-12, (name, a["v"], vz)
+        # contact when z - 0.25 = w t: 1.0 - 2 t - 0.25 = w t
+        tc = 0.75 / (2.0 + w)
+        z = 1.0 - 2.0 * tc + vz * (1.0 - tc)
+        assert abs(a["x"][2] - z) < 1e-9, (name, a["x"][2], z)
+        notes.append(f"{name}: vz {a['v'][2]:.4f}")
+    return ", ".join(notes)
+
+
+BAD = HEAD.format(boundary="f f f", lo=-5, hi=5) + """\
+create_atoms 1 single 0 0 0
+set group all diameter 1.0
+set group all mass 1.0
+fix hs all hsdem {args}
+run 1
+"""
+BAD_CASES = [
+    ("en_above_one", "en 1.5", ["en", "1.5"]),
+    ("en_negative", "en -0.1", ["en", "-0.1"]),
+    ("et_below", "et -2", ["et", "-2"]),
+    ("en_word", "en soft", ["soft"]),
+    ("outcome_unknown", "outcome stick", ["outcome", "stick"]),
+    ("merge_escape_no_f", "outcome merge/escape", ["merge/escape"]),
+    ("merge_escape_negative", "outcome merge/escape -1", ["merge/escape", "-1"]),
+    ("overlap_unknown", "overlap push", ["overlap", "push"]),
+    ("collapse_zero", "collapse 0", ["collapse", "0"]),
+    ("unknown_keyword", "restitution 0.5", ["restitution"]),
+    ("missing_value", "en", ["en", "value"]),
+    ("G_negative", "G -3", ["G", "-3"]),
+    ("walls_missing_fix", "walls nosuch", ["walls", "nosuch"]),
+    ("walls_not_a_wall", "walls", ["walls"]),
+    ("log_unwritable", "log /nonexistent/dir/events.log", ["log", "/nonexistent/dir"]),
+]
+
+
+def test_malformed_commands_fail_with_message():
+    cases = [(n, BAD.format(args=a), e) for n, a, e in BAD_CASES]
+    cases.append(("walls_wrong_style", BAD.replace("fix hs all", "fix push all setforce 0 0 0\nfix hs all")
+                  .format(args="walls push"), ["push", "wall/pkd"]))
+    cases.append(("atomic_style", BAD.replace("atom_style sphere", "atom_style atomic")
+                  .replace("set group all diameter 1.0\nset group all mass 1.0\n", "mass 1 1.0\n")
+                  .format(args=""), ["sphere"]))
+    cases.append(("metal_merge_escape_no_G", BAD.replace("units lj", "units metal")
+                  .format(args="outcome merge/escape 1"), ["G"]))
+    overlap = BAD.replace("create_atoms 1 single 0 0 0",
+                          "create_atoms 1 single 0 0 0\ncreate_atoms 1 single 0.5 0 0")
+    cases.append(("overlap_error", overlap.format(args=""), ["overlap", "1", "2"]))
+    problems = []
+    for name, deck, expected in cases:
+        try:
+            r, hang = pkdtest.run(deck, f"hsdem/bad/{name}", check=False, timeout=60), None
+        except subprocess.TimeoutExpired:
+            r, hang = None, "hung"
+        p = pkdtest.malformed_input_problem(name, r, hang, expected)
+        if p:
+            problems.append(p)
+    if problems:
+        raise AssertionError("\n".join(problems))
+    return f"{len(cases)} malformed commands each failed with a message"
+
+
+if __name__ == "__main__":
+    pkdtest.main([test_two_body_against_seed_formulas, test_newtons_cradle,
+                  test_tunnelling_pair_collides, test_merge_conserves, test_merge_escape_threshold,
+                  test_hard_walls, test_elastic_gas_conserves_energy, test_haff_law, test_rank_invariance_and_restart,
+                  test_malformed_commands_fail_with_message])
