@@ -1,0 +1,52 @@
+/* pkddem: fix gravity/tree, pkdgrav-style self-gravity. The LAMMPS adapter around
+   core/gravity_tree.h: gathers the group's atoms, exchanges locally essential trees between
+   ranks, and adds the forces. */
+#ifndef LMP_FIX_GRAVITY_TREE_H
+#define LMP_FIX_GRAVITY_TREE_H
+
+#include "fix.h"
+
+#include "core/gravity_tree.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixGravityTree : public Fix {
+ public:
+  FixGravityTree(class LAMMPS *, int, char **);
+  ~FixGravityTree() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void min_setup(int) override;
+  void post_force(int) override;
+  void min_post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  double memory_usage() override;
+  void grow_arrays(int) override;
+
+ private:
+  pkddem::GravityOptions options;
+  bool eps_from_radius;
+  double *potential_energy;    // per atom: 1/2 m phi, so that the atoms' sum is the total
+
+  // gathered group atoms (positions wrapped into the box when periodic)
+  std::vector<int> members;
+  std::vector<double> x_local, m_local, eps_local, acc, phi;
+
+  double energy_local, energy;
+  bool energy_summed;
+  double stats_local[5], stats[5];    // pp, pc, build s, walk s, exchange s (per step)
+  bool stats_summed;
+  bigint group_count;
+
+  void gather();
+  void exchange_essential_trees(const pkddem::GravityTree &tree,
+                                std::vector<pkddem::GravityExport> &received);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
