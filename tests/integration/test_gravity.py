@@ -116,7 +116,14 @@ def test_tree_error_and_ranks():
     _, z2 = forces_at_run0("gravity/exact2", "gravity/tree theta 0", nprocs=2)
     d = np.abs(z1[:, 4:7] - z2[:, 4:7]).max() / np.abs(z1[:, 4:7]).max()
     assert d < 1e-12, f"theta 0: 1 vs 2 ranks differ by {d:.3g}"
-    return f"rms error 1 rank {e1:.2g}, 2 ranks {e2:.2g}; theta 0 ranks differ by {d:.2g}"
+    # recursive bisection: comm_style tiled with fix balance rcb, sub-domains that are not a grid
+    tiled = "comm_style tiled\nfix bal all balance 0 1.0 rcb\n"
+    _, t2 = forces_at_run0("gravity/tiled2", "gravity/tree theta 0.5 order 4", nprocs=2,
+                           extra=tiled + "balance 1.0 rcb")
+    et = rel(t2[:, 4:7])
+    assert et < 1e-3, f"comm_style tiled + rcb: rms error {et:.3g}"
+    return (f"rms error 1 rank {e1:.2g}, 2 ranks {e2:.2g}, 2 ranks tiled/rcb {et:.2g}; "
+            f"theta 0 ranks differ by {d:.2g}")
 
 
 ORBIT = """\
