@@ -46,10 +46,15 @@ def run(D, args):
     return time.time() - t0
 
 
-def steady_rate(D):
-    """Linear fit of outflow mass against time over the steady middle part of the discharge."""
-    path = os.path.join(OUT, f"flow.D{D:.4f}.dat")
-    with open(os.path.join(OUT, f"log.D{D:.4f}")) as f:
+def steady_rate(D, out=None):
+    """Linear fit of outflow mass against time over the steady middle part of the discharge.
+
+    Reads flow.D<D>.dat and log.D<D> from the folder out (default: the runs' folder, --workdir).
+    Returns W (kg/s), its error, the window's first and last time, the grains out in the window
+    and the grains in the hopper when the hole opened."""
+    out = OUT if out is None else out
+    path = os.path.join(out, f"flow.D{D:.4f}.dat")
+    with open(os.path.join(out, f"log.D{D:.4f}")) as f:
         n0 = int(f.read().split("grains out in")[-2].split(" of ")[-1])
     t, m, n = np.loadtxt(path, unpack=True)
     # drop the start-up (the arch forms and the flow accelerates: first 0.3 s and first 5% of the
