@@ -215,6 +215,12 @@ void FixHsdem::setup(int)
   for (int i = 0; i < atom->nlocal; i++) dead[i] = 0;
 }
 
+void FixHsdem::copy_arrays(int i, int j, int)
+{
+  for (int d = 0; d < 3; d++) x_at_neighboring[j][d] = x_at_neighboring[i][d];
+  dead[j] = dead[i];
+}
+
 void FixHsdem::grow_arrays(int nmax)
 {
   memory->grow(x_at_neighboring, nmax, 3, "hsdem:x_at_neighboring");
@@ -603,11 +609,13 @@ void FixHsdem::pre_exchange()
 {
   int removed_local = 0;
   if (any_dead) {
+    // backwards, so the atom moved into a freed place has been looked at already
     for (int i = atom->nlocal - 1; i >= 0; i--)
       if (dead[i]) {
         remove_local_atom(i);
         removed_local++;
       }
+    for (int i = 0; i < atom->nlocal; i++) dead[i] = 0;
     any_dead = false;
   }
   bigint removed_here = removed_local, removed = 0;

@@ -33,6 +33,7 @@ class FixHsdem : public Fix {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
   double memory_usage() override;
 
  private:

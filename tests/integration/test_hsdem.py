@@ -323,6 +323,7 @@ timestep 0.02
 {extra}
 run {steps}
 print "PKD collisions $(f_hs[1])"
+print "PKD merges_total $(f_hs[3])"
 """ + DUMP.format(name="final")
 
 
@@ -385,6 +386,27 @@ def test_rank_invariance_and_restart():
         assert second["collisions"] == one["collisions"], \
             f"collision count carried through restart: {second['collisions']} vs {one['collisions']}"
         notes.append(f"restart np {nprocs}: {d:.2g}")
+    return "; ".join(notes)
+
+
+def test_many_merges_conserve_mass_and_momentum():
+    """125 spheres of a periodic gas with outcome merge, over 100 steps: every merge removes
+    exactly one atom, so atoms = 125 - merges, and mass and linear momentum are conserved to
+    round-off (the merged spheres are bigger and touch neighbours at once: overlap repel)."""
+    notes = []
+    for nprocs in (1, 2):
+        r = gas_state(nprocs, 100, f"hsdem/merges_np{nprocs}",
+                      extra="unfix hs\nfix hs all hsdem en 0.5 outcome merge overlap repel\n"
+                            "variable px equal mass(all)*vcm(all,x)\n"
+                            'print "PKD mass0 $(mass(all):%.17g)"\nprint "PKD px0 $(v_px:%.17g)"')
+        rows = final_rows(r)
+        mass = sum(a["m"] for a in rows.values())
+        px = sum(a["m"] * a["v"][0] for a in rows.values())
+        assert len(rows) == 125 - r["merges_total"], (len(rows), r["merges_total"])
+        assert r["merges_total"] > 10, f"only {r['merges_total']} merges"
+        pkdtest.assert_close(mass, r["mass0"], 1e-13, "total mass")
+        assert abs(px - r["px0"]) < 1e-12 * r["mass0"], f"momentum {px} vs {r['px0']}"
+        notes.append(f"np {nprocs}: {int(r['merges_total'])} merges, {len(rows)} atoms left")
     return "; ".join(notes)
 
 
@@ -482,5 +504,6 @@ def test_malformed_commands_fail_with_message():
 if __name__ == "__main__":
     pkdtest.main([test_two_body_against_seed_formulas, test_newtons_cradle,
                   test_tunnelling_pair_collides, test_merge_conserves, test_merge_escape_threshold,
-                  test_hard_walls, test_elastic_gas_conserves_energy, test_haff_law, test_rank_invariance_and_restart,
+                  test_many_merges_conserve_mass_and_momentum, test_hard_walls,
+                  test_elastic_gas_conserves_energy, test_haff_law, test_rank_invariance_and_restart,
                   test_malformed_commands_fail_with_message])
