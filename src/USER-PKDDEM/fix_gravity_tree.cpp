@@ -3,6 +3,8 @@
 
 #include "fix_gravity_tree.h"
 
+#include "pkddem_units.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -41,15 +43,6 @@ double seconds_since(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// CODATA 2018 G in the unit systems where it is a plain number; elsewhere the deck gives G.
-bool default_gravitational_constant(const char *unit_style, double &G)
-{
-  if (strcmp(unit_style, "si") == 0) G = 6.67430e-11;
-  else if (strcmp(unit_style, "cgs") == 0) G = 6.67430e-8;
-  else if (strcmp(unit_style, "lj") == 0) G = 1.0;
-  else return false;
-  return true;
-}
 
 }    // namespace
 
@@ -63,7 +56,7 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eps_from_radius(false), potential_energy(nullptr), energy_local(0.0),
     energy(0.0), energy_summed(false), stats_summed(false), group_count(0)
 {
-  bool have_G = default_gravitational_constant(update->unit_style, options.G);
+  bool have_G = pkddem_gravitational_constant(update->unit_style, options.G);
   bool have_eps = false;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];

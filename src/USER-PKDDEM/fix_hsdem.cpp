@@ -6,6 +6,8 @@
 
 #include "fix_wall_pkd.h"
 
+#include "pkddem_units.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -51,14 +53,6 @@ void earliest_key(void *in, void *inout, int *len, MPI_Datatype *)
       std::copy(a + k, a + k + KEY_SIZE, b + k);
 }
 
-bool default_gravitational_constant(const char *unit_style, double &G)
-{
-  if (strcmp(unit_style, "si") == 0) G = 6.67430e-11;
-  else if (strcmp(unit_style, "cgs") == 0) G = 6.67430e-8;
-  else if (strcmp(unit_style, "lj") == 0) G = 1.0;
-  else return false;
-  return true;
-}
 
 }    // namespace
 
@@ -73,7 +67,7 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
     error->all(FLERR, "Fix hsdem requires atom_style sphere");
-  bool have_G = default_gravitational_constant(update->unit_style, options.G);
+  bool have_G = pkddem_gravitational_constant(update->unit_style, options.G);
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (key == "walls") {
@@ -284,6 +278,22 @@ void FixHsdem::unpack_forward_comm(int n, int first, double *buf)
 
 // Whether a local atom may have a ghost copy on some rank (or a periodic image here): within
 // the ghost cutoff, plus what it moved since the ghosts were made, of a face that borders one.
+namespace {
+
+// One per-atom vector or array of the atom style: row `from` copied to row `to`.
+template <typename T> void move_row(const Atom::PerAtom &field, int from, int to)
+{
+  if (field.cols == 0) {
+    T *a = *static_cast<T **>(field.address);
+    if (a) a[to] = a[from];
+  } else {
+    T **a = *static_cast<T ***>(field.address);
+    if (a) std::copy(a[from], a[from] + field.cols, a[to]);
+  }
+}
+
+}    // namespace
+
 bool FixHsdem::shared_local(int i, double margin) const
 {
   const double *x = atom->x[i];
@@ -637,32 +647,9 @@ void FixHsdem::remove_local_atom(int i)
   if (i != last) {
     for (const auto &field : atom->peratom) {
       if (field.cols < 0) continue;    // variable length (topology): not in sphere styles
-      const int cols = field.cols == 0 ? 1 : field.cols;
-      if (field.datatype == Atom::DOUBLE) {
-        if (field.cols == 0) {
-          double *a = *static_cast<double **>(field.address);
-          if (a) a[i] = a[last];
-        } else {
-          double **a = *static_cast<double ***>(field.address);
-          if (a) std::copy(a[last], a[last] + cols, a[i]);
-        }
-      } else if (field.datatype == Atom::INT) {
-        if (field.cols == 0) {
-          int *a = *static_cast<int **>(field.address);
-          if (a) a[i] = a[last];
-        } else {
-          int **a = *static_cast<int ***>(field.address);
-          if (a) std::copy(a[last], a[last] + cols, a[i]);
-        }
-      } else if (field.datatype == Atom::BIGINT) {
-        if (field.cols == 0) {
-          bigint *a = *static_cast<bigint **>(field.address);
-          if (a) a[i] = a[last];
-        } else {
-          bigint **a = *static_cast<bigint ***>(field.address);
-          if (a) std::copy(a[last], a[last] + cols, a[i]);
-        }
-      }
+      if (field.datatype == Atom::DOUBLE) move_row<double>(field, last, i);
+      else if (field.datatype == Atom::INT) move_row<int>(field, last, i);
+      else if (field.datatype == Atom::BIGINT) move_row<bigint>(field, last, i);
     }
     for (int k = 0; k < atom->nivector; k++)
       if (atom->ivector[k]) atom->ivector[k][i] = atom->ivector[k][last];

@@ -6,6 +6,7 @@ if any fails."""
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import traceback
@@ -81,6 +82,33 @@ def malformed_input_problem(name, run, hang, expected):
     if missing:
         return f"{name}: ERROR line does not name {missing}: {msg}"
     return None
+
+
+def malformed_decks_fail(cases, prefix, timeout=60):
+    """Runs each (name, deck, expected) case in WORK/prefix/name and raises, listing them, for
+    the cases that did not fail cleanly with an ERROR naming `expected` (see
+    malformed_input_problem). Returns the number of cases."""
+    problems = []
+    for name, deck, expected in cases:
+        try:
+            r, hang = run(deck, f"{prefix}/{name}", check=False, timeout=timeout), None
+        except subprocess.TimeoutExpired:
+            r, hang = None, f"hung (no exit within {timeout} s)"
+        problem = malformed_input_problem(name, r, hang, expected)
+        if problem:
+            problems.append(problem)
+    if problems:
+        raise AssertionError(f"{len(problems)} of {len(cases)} cases:\n" + "\n".join(problems))
+    return len(cases)
+
+
+def copy_example(name, ignore=("*.png", "*.dat", "*.dump", "dump.*", "log.*")):
+    """A fresh copy of examples/name in WORK/name, without its outputs; returns the folder."""
+    work = WORK / name
+    if work.exists():
+        shutil.rmtree(work)
+    shutil.copytree(ROOT / "examples" / name, work, ignore=shutil.ignore_patterns(*ignore))
+    return work
 
 
 # Small 3-vector algebra on tuples, for checks written out by hand.

@@ -1,7 +1,6 @@
 """The README's minimal deck and examples/settle run as documented and give sane physics."""
 
 import re
-import shutil
 
 import pkdtest
 
@@ -22,11 +21,7 @@ def readme_minimal_deck_settles_beads_on_the_floor():
 
 
 def settle_example_reaches_a_random_packing():
-    work = pkdtest.WORK / "settle"
-    if work.exists():
-        shutil.rmtree(work)
-    shutil.copytree(pkdtest.ROOT / "examples" / "settle", work,
-                    ignore=shutil.ignore_patterns("*.png", "*.dat", "dump.*", "log.*"))
+    work = pkdtest.copy_example("settle")
     deck = (work / "in.settle").read_text()
     run = pkdtest.run(deck, "settle", files=None)
     m = re.search(r"settled: (\d+) beads, bed top at (\S+) m, packing fraction (\S+), "

@@ -5,7 +5,6 @@ The reference sums are numpy, written here from Newton's law, independent of the
 """
 
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -304,17 +303,7 @@ def test_malformed_commands_fail_with_message():
          "fix g all gravity/tree softening plummer eps radius\nrun 0\n", ["radius"]),
     ]
     assert len(cases) >= 10
-    problems = []
-    for name, deck, expected in cases:
-        try:
-            r, hang = pkdtest.run(deck, f"gravity/bad/{name}", check=False, timeout=60), None
-        except subprocess.TimeoutExpired:
-            r, hang = None, "hung (no exit within 60 s)"
-        problem = pkdtest.malformed_input_problem(name, r, hang, expected)
-        if problem:
-            problems.append(problem)
-    if problems:
-        raise AssertionError("\n".join(problems))
+    pkdtest.malformed_decks_fail(cases, "gravity/bad")
     return f"{len(cases)} malformed commands each failed with a message"
 
 

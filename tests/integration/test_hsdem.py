@@ -10,7 +10,6 @@ u_t = u - u_n, beta = 2/7, I_i = 2/5 m_i R_i^2, mu = m1 m2 / M:
 """
 
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -487,17 +486,8 @@ def test_malformed_commands_fail_with_message():
     overlap = BAD.replace("create_atoms 1 single 0 0 0",
                           "create_atoms 1 single 0 0 0\ncreate_atoms 1 single 0.5 0 0")
     cases.append(("overlap_error", overlap.format(args=""), ["overlap", "1", "2"]))
-    problems = []
-    for name, deck, expected in cases:
-        try:
-            r, hang = pkdtest.run(deck, f"hsdem/bad/{name}", check=False, timeout=60), None
-        except subprocess.TimeoutExpired:
-            r, hang = None, "hung"
-        p = pkdtest.malformed_input_problem(name, r, hang, expected)
-        if p:
-            problems.append(p)
-    if problems:
-        raise AssertionError("\n".join(problems))
+    assert len(cases) >= 10
+    pkdtest.malformed_decks_fail(cases, "hsdem/bad")
     return f"{len(cases)} malformed commands each failed with a message"
 
 

@@ -8,7 +8,6 @@ pairwise, so its torque error is of the order of its force error, 1e-4 at theta 
 ssdem overlap alarm never fires (kn was chosen for the impact speeds).
 """
 
-import shutil
 import sys
 from pathlib import Path
 
@@ -19,11 +18,7 @@ import pkdtest  # noqa: E402
 
 
 def test_reduced_rubblepile():
-    work = pkdtest.WORK / "rubblepile"
-    if work.exists():
-        shutil.rmtree(work)
-    shutil.copytree(pkdtest.ROOT / "examples" / "rubblepile", work,
-                    ignore=shutil.ignore_patterns("*.png", "*.dat", "*.dump", "log.*"))
+    work = pkdtest.copy_example("rubblepile")
     deck = (work / "in.rubblepile").read_text()
     deck = deck.replace("variable        N     index 400", "variable        N     index 150")
     deck = deck.replace("variable        Rc    index 5.5", "variable        Rc    index 4.0")

@@ -1,4 +1,5 @@
 #include "core/hard_sphere.h"
+#include "hsdem_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -6,19 +7,9 @@
 #include <limits>
 
 using namespace pkddem;
+using pkddem::testing::sphere;
 
 namespace {
-
-HardSphere sphere(Vec3 x, double r, double m, Vec3 v = {}, Vec3 w = {})
-{
-  HardSphere s;
-  s.x = x;
-  s.v = v;
-  s.w = w;
-  s.r = r;
-  s.m = m;
-  return s;
-}
 
 Vec3 momentum(const HardSphere &a, const HardSphere &b) { return a.m * a.v + b.m * b.v; }
 

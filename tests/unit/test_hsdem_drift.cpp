@@ -1,4 +1,5 @@
 #include "core/hsdem_drift.h"
+#include "hsdem_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -9,19 +10,9 @@
 #include <random>
 
 using namespace pkddem;
+using pkddem::testing::sphere;
 
 namespace {
-
-HardSphere sphere(Vec3 x, double r, double m, Vec3 v = {}, Vec3 w = {})
-{
-  HardSphere s;
-  s.x = x;
-  s.v = v;
-  s.w = w;
-  s.r = r;
-  s.m = m;
-  return s;
-}
 
 std::vector<std::pair<int, int>> all_pairs(int n)
 {
