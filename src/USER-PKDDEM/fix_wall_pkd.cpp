@@ -5,6 +5,7 @@
 
 #include "pair_ssdem.h"
 
+#include "pkddem_error.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -201,7 +202,7 @@ void FixWallPkd::contacts(bool advance)
         continue;
       }
       if (touch.overlap > fatal * radius[i])
-        error->one(FLERR, "Fix wall/pkd: atom {} overlaps wall {} by {:.3g} of its radius, beyond "
+        pkddem_error_one(lmp, FLERR, "Fix wall/pkd: atom {} overlaps wall {} by {:.3g} of its radius, beyond "
                    "pair ssdem's overlap/error {}; reduce the timestep or stiffen the wall",
                    atom->tag[i], w + 1, touch.overlap / radius[i], fatal);
 
