@@ -75,3 +75,7 @@ set_target_properties(pkddem_kernel_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ben
 add_executable(pkddem_gravity_cost bench/gravity_cost.cpp)
 target_link_libraries(pkddem_gravity_cost PRIVATE pkddem_core)
 set_target_properties(pkddem_gravity_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY bench)
+# bench/gravity/run_gravity_bench.py: the tree on particles read from a file.
+add_executable(pkddem_gravity_bench bench/gravity/gravity_bench.cpp)
+target_link_libraries(pkddem_gravity_bench PRIVATE pkddem_core)
+set_target_properties(pkddem_gravity_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY bench)

@@ -28,6 +28,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTiny = 1e-300;
 // Spline kernel at r = 0: potential -(7/5) m / eps.
 constexpr double kSplineSelf = 1.4;
+// Targets per call of the float cell kernel (a group's, or a large leaf's in slices).
+constexpr int kMaxTargets = 256;
 
 double now()
 {
@@ -36,7 +38,7 @@ double now()
 }
 
 struct Targets {
-  int n = 0;
+  int n = 0, padded = 0;
   std::vector<double> x, y, z, eps, ax, ay, az, pot;
   void resize(int size)
   {
@@ -63,7 +65,7 @@ struct Sources {
 
 struct Cells {
   std::vector<double> x, y, z;
-  std::vector<const double *> field;
+  std::vector<const float *> field;
   void clear()
   {
     x.clear();
@@ -71,7 +73,7 @@ struct Cells {
     z.clear();
     field.clear();
   }
-  void add(double cx, double cy, double cz, const double *f)
+  void add(double cx, double cy, double cz, const float *f)
   {
     x.push_back(cx);
     y.push_back(cy);
@@ -88,11 +90,23 @@ struct Cells {
 
 // ---- particle-particle kernels: d = source - target ----
 
+// 1/sqrt(r2) to double precision (relative error ~2e-14): a single-precision seed from r2
+// times scale2 = scale^2 (a power of two that brings the tree's size to about 1, so float's
+// range holds any separation above 1e-19 tree sizes), refined by one Newton step in double.
+// Under half the cost of a double sqrt and divide. r2 = 0 (a self pair, masked by the
+// caller) gives a finite value.
+PKDDEM_INLINE double rsqrt_refined(double r2, double scale2, double scale)
+{
+  const float s = std::max(static_cast<float>(r2 * scale2), std::numeric_limits<float>::min());
+  const double y = static_cast<double>(1.0f / std::sqrt(s)) * scale;
+  return y * (1.5 - 0.5 * r2 * y * y);
+}
+
 PKDDEM_KERNEL void pp_newton(int nt, const double *tx, const double *ty, const double *tz,
                              const double *, double *ax, double *ay, double *az, double *pot,
                              int ns, const double *__restrict sx, const double *__restrict sy,
                              const double *__restrict sz, const double *__restrict sm,
-                             const double *)
+                             const double *, double scale2, double scale)
 {
   for (int i = 0; i < nt; i++) {
     const double X = tx[i], Y = ty[i], Z = tz[i];
@@ -101,7 +115,7 @@ PKDDEM_KERNEL void pp_newton(int nt, const double *tx, const double *ty, const d
     for (int j = 0; j < ns; j++) {
       const double dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
       const double r2 = dx * dx + dy * dy + dz * dz;
-      const double ir = 1.0 / std::sqrt(r2 + kTiny);
+      const double ir = rsqrt_refined(r2, scale2, scale);
       const double w = r2 > 0.0 ? sm[j] : 0.0;    // self pair: nothing
       const double mir = w * ir;
       const double mir3 = mir * ir * ir;
@@ -121,7 +135,7 @@ PKDDEM_KERNEL void pp_plummer(int nt, const double *tx, const double *ty, const 
                               const double *te, double *ax, double *ay, double *az, double *pot,
                               int ns, const double *__restrict sx, const double *__restrict sy,
                               const double *__restrict sz, const double *__restrict sm,
-                              const double *__restrict se)
+                              const double *__restrict se, double scale2, double scale)
 {
   for (int i = 0; i < nt; i++) {
     const double X = tx[i], Y = ty[i], Z = tz[i], E = te[i];
@@ -131,7 +145,7 @@ PKDDEM_KERNEL void pp_plummer(int nt, const double *tx, const double *ty, const 
       const double dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
       const double h = 0.5 * (E + se[j]);
       const double s = dx * dx + dy * dy + dz * dz + h * h;
-      const double is = 1.0 / std::sqrt(s + kTiny);
+      const double is = rsqrt_refined(s, scale2, scale);
       const double w = s > 0.0 ? sm[j] : 0.0;    // unsoftened self pair: nothing
       const double mis = w * is;
       const double mis3 = mis * is * is;
@@ -152,7 +166,7 @@ PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const d
                              const double *te, double *ax, double *ay, double *az, double *pot,
                              int ns, const double *__restrict sx, const double *__restrict sy,
                              const double *__restrict sz, const double *__restrict sm,
-                             const double *__restrict se)
+                             const double *__restrict se, double, double)
 {
   for (int i = 0; i < nt; i++) {
     const double X = tx[i], Y = ty[i], Z = tz[i], E = te[i];
@@ -194,105 +208,142 @@ PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const d
 
 // ---- particle-cell kernel: r = target - centre; see multipole.h for the field ----
 
-// The c-list is evaluated kBlock cells at a time, its field coefficients packed as
-// coef[j * kBlock + k] (a fixed stride, and a block that stays in L1 for all the targets).
-constexpr int kBlock = 64;
+// A group's targets are padded to a multiple of kLanes (copies of its first target, whose
+// results are dropped). The c-list kernel runs over the cells and, for each, over the targets
+// in fixed blocks of kLanes, so one cell's coefficients (and the constant multiples of them
+// that the gradients need) are loaded once per group and the target loop vectorises without
+// a remainder.
+constexpr int kLanes = 8;
+// Cells summed in single precision before the partial sums go to the double accumulators.
+constexpr int kFloatChunk = 16;
+
+// Cell-particle terms are evaluated in single precision (twice the lanes of double), in
+// scaled units: lengths times the tree's power of two sL ~ 1 / (tree size), masses times
+// sM ~ 1 / (total mass), so float's range always suffices; offsets from the group's centre,
+// so the separation keeps float's relative precision. The fields are stored that way
+// (field_f_, 35 floats per cell). Measured: the float arithmetic changes forces by ~1e-7
+// relative rms, far below the multipole truncation error (1e-6 .. 1e-2 for theta 0.3 .. 1).
+struct FloatTargets {
+  float x[kMaxTargets], y[kMaxTargets], z[kMaxTargets], e[kMaxTargets];
+  float ax[kMaxTargets], ay[kMaxTargets], az[kMaxTargets], pot[kMaxTargets];
+};
 
 template <int Order, bool SoftMonopole>
-PKDDEM_INLINE void pc_body(int nt, const double *tx, const double *ty, const double *tz,
-                           const double *te, double *ax, double *ay, double *az, double *pot,
+PKDDEM_INLINE void pc_body(int nt, FloatTargets &__restrict t, double *__restrict ax,
+                           double *__restrict ay, double *__restrict az, double *__restrict pot,
                            int nc, const double *__restrict cx, const double *__restrict cy,
-                           const double *__restrict cz, const double *__restrict coef)
+                           const double *__restrict cz, const float *const *__restrict field,
+                           const double *centre, double sl, double acc_unit, double pot_unit)
 {
-#define F(j) coef[(j) * kBlock + k]
-  for (int i = 0; i < nt; i++) {
-    const double X = tx[i], Y = ty[i], Z = tz[i], E2 = te[i] * te[i];
-    double sax = 0.0, say = 0.0, saz = 0.0, spot = 0.0;
-    PKDDEM_SIMD_SUM
-    for (int k = 0; k < nc; k++) {
-      const double x = X - cx[k], y = Y - cy[k], z = Z - cz[k];
-      const double r2 = x * x + y * y + z * z;
-      const double ir = 1.0 / std::sqrt(r2);
-      const double ir2 = ir * ir;
-      double phi, radial;    // potential sum, coefficient of (x, y, z) in the acceleration
-      double gx = 0.0, gy = 0.0, gz = 0.0;
-      if constexpr (SoftMonopole) {
-        const double is = 1.0 / std::sqrt(r2 + E2);
-        phi = F(0) * is;
-        radial = F(0) * is * is * is;
-      } else {
-        (void)E2;
-        phi = F(0) * ir;
-        radial = F(0) * ir * ir2;
-      }
-      if constexpr (Order >= 2) {
-        const double d2 = ir * ir2 * ir2, d3 = d2 * ir2;
-        const double g2x = 2.0 * F(4) * x + F(5) * y + F(6) * z;
-        const double g2y = F(5) * x + 2.0 * F(7) * y + F(8) * z;
-        const double g2z = F(6) * x + F(8) * y + 2.0 * F(9) * z;
-        const double s2 = 0.5 * (x * g2x + y * g2y + z * g2z);
-        phi += s2 * d2;
-        radial += 5.0 * s2 * d3;
-        gx += g2x * d2;
-        gy += g2y * d2;
-        gz += g2z * d2;
-        if constexpr (Order >= 3) {
-          const double d4 = d3 * ir2;
-          const double xx = x * x, xy = x * y, xz = x * z, yy = y * y, yz = y * z, zz = z * z;
-          const double g3x = 3.0 * F(10) * xx + 2.0 * F(11) * xy + 2.0 * F(12) * xz +
-              F(13) * yy + F(14) * yz + F(15) * zz;
-          const double g3y = F(11) * xx + 2.0 * F(13) * xy + F(14) * xz + 3.0 * F(16) * yy +
-              2.0 * F(17) * yz + F(18) * zz;
-          const double g3z = F(12) * xx + F(14) * xy + 2.0 * F(15) * xz + F(17) * yy +
-              2.0 * F(18) * yz + 3.0 * F(19) * zz;
-          const double s3 = (x * g3x + y * g3y + z * g3z) * (1.0 / 3.0);
-          phi += s3 * d3;
-          radial += 7.0 * s3 * d4;
-          gx += g3x * d3;
-          gy += g3y * d3;
-          gz += g3z * d3;
-          if constexpr (Order >= 4) {
-            const double d5 = d4 * ir2;
-            const double xxx = xx * x, xxy = xx * y, xxz = xx * z, xyy = xy * y, xyz = xy * z,
-                         xzz = xz * z, yyy = yy * y, yyz = yy * z, yzz = yz * z, zzz = zz * z;
-            const double g4x = 4.0 * F(20) * xxx + 3.0 * F(21) * xxy + 3.0 * F(22) * xxz +
-                2.0 * F(23) * xyy + 2.0 * F(24) * xyz + 2.0 * F(25) * xzz + F(26) * yyy +
-                F(27) * yyz + F(28) * yzz + F(29) * zzz;
-            const double g4y = F(21) * xxx + 2.0 * F(23) * xxy + F(24) * xxz +
-                3.0 * F(26) * xyy + 2.0 * F(27) * xyz + F(28) * xzz + 4.0 * F(30) * yyy +
-                3.0 * F(31) * yyz + 2.0 * F(32) * yzz + F(33) * zzz;
-            const double g4z = F(22) * xxx + F(24) * xxy + 2.0 * F(25) * xxz + F(27) * xyy +
-                2.0 * F(28) * xyz + 3.0 * F(29) * xzz + F(31) * yyy + 2.0 * F(32) * yyz +
-                3.0 * F(33) * yzz + 4.0 * F(34) * zzz;
-            const double s4 = 0.25 * (x * g4x + y * g4y + z * g4z);
-            phi += s4 * d4;
-            radial += 9.0 * s4 * d5;
-            gx += g4x * d4;
-            gy += g4y * d4;
-            gz += g4z * d4;
-          }
+  for (int i = 0; i < nt; i++) t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0f;
+  for (int k = 0; k < nc; k++) {
+    const float *__restrict F = field[k];
+    const float Cx = static_cast<float>((cx[k] - centre[0]) * sl);
+    const float Cy = static_cast<float>((cy[k] - centre[1]) * sl);
+    const float Cz = static_cast<float>((cz[k] - centre[2]) * sl);
+    const float M = F[0];
+    // gradient coefficients of s_2, s_3, s_4 (see multipole.h)
+    const float b4 = 2.0f * F[4], b5 = F[5], b6 = F[6], b7 = 2.0f * F[7], b8 = F[8],
+                b9 = 2.0f * F[9];
+    const float c10 = 3.0f * F[10], c11 = 2.0f * F[11], c12 = 2.0f * F[12], c13 = F[13],
+                c14 = F[14], c15 = F[15], d11 = F[11], d13 = 2.0f * F[13], d16 = 3.0f * F[16],
+                d17 = 2.0f * F[17], d18 = F[18], e12 = F[12], e15 = 2.0f * F[15], e17 = F[17],
+                e18 = 2.0f * F[18], e19 = 3.0f * F[19];
+    const float f20 = 4.0f * F[20], f21 = 3.0f * F[21], f22 = 3.0f * F[22], f23 = 2.0f * F[23],
+                f24 = 2.0f * F[24], f25 = 2.0f * F[25], f26 = F[26], f27 = F[27], f28 = F[28],
+                f29 = F[29];
+    const float g21 = F[21], g23 = 2.0f * F[23], g24 = F[24], g26 = 3.0f * F[26],
+                g27 = 2.0f * F[27], g28 = F[28], g30 = 4.0f * F[30], g31 = 3.0f * F[31],
+                g32 = 2.0f * F[32], g33 = F[33];
+    const float h22 = F[22], h24 = F[24], h25 = 2.0f * F[25], h27 = F[27], h28 = 2.0f * F[28],
+                h29 = 3.0f * F[29], h31 = F[31], h32 = 2.0f * F[32], h33 = 3.0f * F[33],
+                h34 = 4.0f * F[34];
+    for (int ib = 0; ib < nt; ib += kLanes) {
+      PKDDEM_PRAGMA(omp simd)
+      for (int l = 0; l < kLanes; l++) {
+        const int i = ib + l;
+        const float x = t.x[i] - Cx, y = t.y[i] - Cy, z = t.z[i] - Cz;
+        const float r2 = x * x + y * y + z * z;
+        const float ir = 1.0f / std::sqrt(r2);
+        const float ir2 = ir * ir;
+        float phi, radial;    // monopole potential and coefficient of (x, y, z) in its force
+        if constexpr (SoftMonopole) {
+          const float is = 1.0f / std::sqrt(r2 + t.e[i] * t.e[i]);
+          phi = M * is;
+          radial = phi * is * is;
+        } else {
+          phi = M * ir;
+          radial = phi * ir2;
         }
+        float gx = 0.0f, gy = 0.0f, gz = 0.0f;
+        if constexpr (Order >= 2) {
+          // degree n contributes g_n / r^(2n+1) - (2n+1) s_n r / r^(2n+3), s_n = (r . g_n) / n;
+          // summed by Horner's rule in 1/r^2 from d2 = 1/r^5
+          float Gx = b4 * x + b5 * y + b6 * z;
+          float Gy = b5 * x + b7 * y + b8 * z;
+          float Gz = b6 * x + b8 * y + b9 * z;
+          float S = 0.5f * (x * Gx + y * Gy + z * Gz), R = 5.0f * S;
+          if constexpr (Order >= 3) {
+            const float xx = x * x, xy = x * y, xz = x * z, yy = y * y, yz = y * z, zz = z * z;
+            float Hx = c10 * xx + c11 * xy + c12 * xz + c13 * yy + c14 * yz + c15 * zz;
+            float Hy = d11 * xx + d13 * xy + c14 * xz + d16 * yy + d17 * yz + d18 * zz;
+            float Hz = e12 * xx + c14 * xy + e15 * xz + e17 * yy + e18 * yz + e19 * zz;
+            float T = (1.0f / 3.0f) * (x * Hx + y * Hy + z * Hz), U = 7.0f * T;
+            if constexpr (Order >= 4) {
+              const float xxx = xx * x, xxy = xx * y, xxz = xx * z, xyy = xy * y, xyz = xy * z,
+                          xzz = xz * z, yyy = yy * y, yyz = yy * z, yzz = yz * z, zzz = zz * z;
+              const float Kx = f20 * xxx + f21 * xxy + f22 * xxz + f23 * xyy + f24 * xyz +
+                  f25 * xzz + f26 * yyy + f27 * yyz + f28 * yzz + f29 * zzz;
+              const float Ky = g21 * xxx + g23 * xxy + g24 * xxz + g26 * xyy + g27 * xyz +
+                  g28 * xzz + g30 * yyy + g31 * yyz + g32 * yzz + g33 * zzz;
+              const float Kz = h22 * xxx + h24 * xxy + h25 * xxz + h27 * xyy + h28 * xyz +
+                  h29 * xzz + h31 * yyy + h32 * yyz + h33 * yzz + h34 * zzz;
+              const float W = x * Kx + y * Ky + z * Kz;    // 4 s_4
+              Hx += ir2 * Kx;
+              Hy += ir2 * Ky;
+              Hz += ir2 * Kz;
+              T += ir2 * (0.25f * W);
+              U += ir2 * (2.25f * W);
+            }
+            Gx += ir2 * Hx;
+            Gy += ir2 * Hy;
+            Gz += ir2 * Hz;
+            S += ir2 * T;
+            R += ir2 * U;
+          }
+          const float d2 = ir * ir2 * ir2;
+          gx = d2 * Gx;
+          gy = d2 * Gy;
+          gz = d2 * Gz;
+          phi += d2 * S;
+          radial += d2 * ir2 * R;
+        }
+        t.ax[i] += gx - radial * x;
+        t.ay[i] += gy - radial * y;
+        t.az[i] += gz - radial * z;
+        t.pot[i] -= phi;
       }
-      sax += gx - radial * x;
-      say += gy - radial * y;
-      saz += gz - radial * z;
-      spot -= phi;
     }
-    ax[i] += sax;
-    ay[i] += say;
-    az[i] += saz;
-    pot[i] += spot;
+    if ((k + 1) % kFloatChunk == 0 || k + 1 == nc) {
+      for (int i = 0; i < nt; i++) {
+        ax[i] += acc_unit * t.ax[i];
+        ay[i] += acc_unit * t.ay[i];
+        az[i] += acc_unit * t.az[i];
+        pot[i] += pot_unit * t.pot[i];
+        t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0f;
+      }
+    }
   }
-#undef F
 }
 
 #define PKDDEM_PC(NAME, ORDER, SOFT)                                                          \
-  PKDDEM_KERNEL void NAME(int nt, const double *tx, const double *ty, const double *tz,       \
-                          const double *te, double *ax, double *ay, double *az, double *pot,  \
-                          int nc, const double *cx, const double *cy, const double *cz,       \
-                          const double *coef)                                                 \
+  PKDDEM_KERNEL void NAME(int nt, FloatTargets &t, double *ax, double *ay, double *az,        \
+                          double *pot, int nc, const double *cx, const double *cy,            \
+                          const double *cz, const float *const *field, const double *centre,  \
+                          double sl, double acc_unit, double pot_unit)                        \
   {                                                                                           \
-    pc_body<ORDER, SOFT>(nt, tx, ty, tz, te, ax, ay, az, pot, nc, cx, cy, cz, coef);          \
+    pc_body<ORDER, SOFT>(nt, t, ax, ay, az, pot, nc, cx, cy, cz, field, centre, sl, acc_unit, \
+                         pot_unit);                                                           \
   }
 PKDDEM_PC(pc_order1, 1, false)
 PKDDEM_PC(pc_order2, 2, false)
@@ -304,9 +355,9 @@ PKDDEM_PC(pc_order3_soft, 3, true)
 PKDDEM_PC(pc_order4_soft, 4, true)
 #undef PKDDEM_PC
 
-using PcKernel = void (*)(int, const double *, const double *, const double *, const double *,
-                          double *, double *, double *, double *, int, const double *,
-                          const double *, const double *, const double *);
+using PcKernel = void (*)(int, FloatTargets &, double *, double *, double *, double *, int,
+                          const double *, const double *, const double *, const float *const *,
+                          const double *, double, double, double);
 
 PcKernel pc_kernel(int order, bool soft_monopole)
 {
@@ -316,7 +367,7 @@ PcKernel pc_kernel(int order, bool soft_monopole)
   return soft_monopole ? soft[order] : plain[order];
 }
 
-void run_pp(GravitySoftening softening, Targets &t, const Sources &s)
+void run_pp(GravitySoftening softening, Targets &t, const Sources &s, double sl)
 {
   if (s.size() == 0) return;
   auto *kernel = softening == GravitySoftening::none
@@ -324,26 +375,44 @@ void run_pp(GravitySoftening softening, Targets &t, const Sources &s)
       : (softening == GravitySoftening::plummer ? pp_plummer : pp_spline);
   kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
          t.az.data(), t.pot.data(), s.size(), s.x.data(), s.y.data(), s.z.data(), s.m.data(),
-         s.eps.data());
+         s.eps.data(), sl * sl, sl);
 }
 
-void run_pc(const GravityOptions &opt, Targets &t, const Cells &c)
+// Scales of the single-precision cell-particle terms (see FloatTargets).
+struct FloatUnits {
+  double sl = 1.0, sm = 1.0;    // powers of two: length and mass factors
+  double acc() const { return sl * sl / sm; }
+  double pot() const { return sl / sm; }
+};
+
+// t.n targets, padded to t.padded (a multiple of kLanes, and so is kMaxTargets).
+void run_pc(const GravityOptions &opt, Targets &t, FloatTargets &ft, const Cells &c,
+            const double *centre, const FloatUnits &u)
 {
   if (c.size() == 0) return;
   const int order = std::clamp(opt.order, 0, kMultipoleMaxOrder);
   const PcKernel kernel = pc_kernel(order, opt.softening == GravitySoftening::plummer);
-  const int terms = multipole_size(order);
-  alignas(64) double coef[kMultipoleSize * kBlock];
-  for (int first = 0; first < c.size(); first += kBlock) {
-    const int count = std::min(kBlock, c.size() - first);
-    for (int k = 0; k < count; k++) {
-      const double *f = c.field[first + k];
-      for (int j = 0; j < terms; j++) coef[j * kBlock + k] = f[j];
+  for (int first = 0; first < t.padded; first += kMaxTargets) {
+    const int nt = std::min(kMaxTargets, t.padded - first);
+    for (int i = 0; i < nt; i++) {
+      ft.x[i] = static_cast<float>((t.x[first + i] - centre[0]) * u.sl);
+      ft.y[i] = static_cast<float>((t.y[first + i] - centre[1]) * u.sl);
+      ft.z[i] = static_cast<float>((t.z[first + i] - centre[2]) * u.sl);
+      ft.e[i] = static_cast<float>(t.eps[first + i] * u.sl);
     }
-    kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
-           t.az.data(), t.pot.data(), count, c.x.data() + first, c.y.data() + first,
-           c.z.data() + first, coef);
+    kernel(nt, ft, t.ax.data() + first, t.ay.data() + first, t.az.data() + first,
+           t.pot.data() + first, c.size(), c.x.data(), c.y.data(), c.z.data(), c.field.data(),
+           centre, u.sl, u.acc(), u.pot());
   }
+}
+
+// A cell's field (multipole_field) in the float kernel's units.
+void float_field(const double *field, const FloatUnits &u, float *out)
+{
+  double f = u.sm;
+  for (int n = 0; n <= kMultipoleMaxOrder; n++, f *= u.sl)
+    for (int i = multipole_offset(n); i < multipole_offset(n + 1); i++)
+      out[i] = static_cast<float>(field[i] * f);
 }
 
 // Accepted cells with at most this many particles go on the p-list: a particle interaction
@@ -353,6 +422,13 @@ int small_cell_limit(int order)
   static const int limit[] = {1, 1, 2, 3, 4};
   return limit[std::clamp(order, 0, kMultipoleMaxOrder)];
 }
+
+// Walk groups: the targets of a cell of up to this many particles share one walk (and one
+// p-list and c-list), its opening tests made against the cell's box. The walk and the list
+// set-up are paid once per group; the lists get longer and the forces more accurate at a
+// given theta. Measured on Plummer spheres of 1e5: at rms force error 1e-3 groups of 128 cost
+// ~10% less than 64 and ~20% less than 32 (and than a walk per bucket).
+constexpr int kGroup = 128;
 
 }    // namespace
 
@@ -407,7 +483,7 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
     p[i].index = i;
   }
   nodes_.clear();
-  leaves_.clear();
+  groups_.clear();
   moments_.clear();
   eps_max_ = 0.0;
   for (const auto &q : p) eps_max_ = std::max(eps_max_, q.eps);
@@ -469,12 +545,37 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
     m_[k] = p[k].m;
     eps_[k] = p[k].eps;
   }
+  // units of the float cell-particle kernel: powers of two near 1 / (tree size), 1 / (mass)
+  float_sl_ = float_sm_ = 1.0;
+  if (n > 0) {
+    const Node &root = nodes_[0];
+    double size = 0.0, mass = 0.0;
+    for (int d = 0; d < 3; d++) size = std::max(size, root.hi[d] - root.lo[d]);
+    if (opt_.periodic) size = std::max({size, opt_.box_len.x, opt_.box_len.y, opt_.box_len.z});
+    for (int k = 0; k < n; k++) mass += std::fabs(m_[k]);
+    if (size > 0.0 && std::isfinite(size)) float_sl_ = std::ldexp(1.0, -std::ilogb(size));
+    if (mass > 0.0 && std::isfinite(mass)) float_sm_ = std::ldexp(1.0, -std::ilogb(mass));
+  }
   moments_.assign(nodes_.size() * kMultipoleSize, 0.0);
   field_.assign(nodes_.size() * kMultipoleSize, 0.0);
+  field_f_.assign(nodes_.size() * kMultipoleSize, 0.0f);
   // children have larger indices than their parent: finish in reverse
   for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; i--) finish_node(i);
-  for (int i = 0; i < static_cast<int>(nodes_.size()); i++)
-    if (nodes_[i].left < 0) leaves_.push_back(i);
+  // walk groups: the largest cells of at most kGroup particles (or leaves, if larger)
+  if (!nodes_.empty()) {
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      const Node &nd = nodes_[i];
+      if (nd.left < 0 || nd.count <= kGroup) {
+        groups_.push_back(i);
+      } else {
+        stack.push_back(nd.right);
+        stack.push_back(nd.left);
+      }
+    }
+  }
   build_seconds_ = now() - start;
 }
 
@@ -537,6 +638,8 @@ void GravityTree::finish_node(int index)
     nd.r_open2 = kInf;
   }
   multipole_field(mom, order, &field_[index * kMultipoleSize]);
+  float_field(&field_[index * kMultipoleSize], {float_sl_, float_sm_},
+              &field_f_[index * kMultipoleSize]);
 }
 
 bool GravityTree::accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
@@ -562,19 +665,34 @@ void GravityTree::walk(const double *lo, const double *hi, double target_eps_max
                        Lists &lists) const
 {
   if (nodes_.empty()) return;
+  const bool softened = opt_.softening != GravitySoftening::none;
+  const int small = small_cell_limit(opt_.order);
+  const Node *nodes = nodes_.data();
   for (int s = 0; s < shift_count(); s++) {
     const Vec3 shift = shift_vector(s);
+    // the target box moved by -shift instead of every cell by +shift (the same test as accepts)
+    const double blo[3] = {lo[0] - shift.x, lo[1] - shift.y, lo[2] - shift.z};
+    const double bhi[3] = {hi[0] - shift.x, hi[1] - shift.y, hi[2] - shift.z};
     lists.stack.clear();
     lists.stack.push_back(0);
     while (!lists.stack.empty()) {
       const int index = lists.stack.back();
       lists.stack.pop_back();
-      const Node &nd = nodes_[index];
-      bool as_particles = false;
-      if (accepts(nd, shift, lo, hi, target_eps_max, as_particles) && !as_particles) {
+      const Node &nd = nodes[index];
+      double d2 = 0.0;
+      for (int d = 0; d < 3; d++) {
+        const double gap = std::max({blo[d] - nd.cm[d], 0.0, nd.cm[d] - bhi[d]});
+        d2 += gap * gap;
+      }
+      bool accepted = d2 > nd.r_open2;
+      if (accepted && softened) {
+        const double reach = nd.bmax + nd.eps_max + target_eps_max;
+        accepted = !(d2 < reach * reach);
+      }
+      if (accepted && nd.count > small) {
         lists.cells.add(nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
-                        &field_[index * kMultipoleSize]);
-      } else if (nd.left < 0 || as_particles) {
+                        &field_f_[index * kMultipoleSize]);
+      } else if (accepted || nd.left < 0) {
         for (int k = nd.first; k < nd.first + nd.count; k++)
           lists.particles.add(x_[k] + shift.x, y_[k] + shift.y, z_[k] + shift.z, m_[k], eps_[k]);
       } else {
@@ -650,30 +768,39 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
   Sources in_particles;
   Cells in_cells;
   std::vector<double> in_fields;
+  std::vector<float> in_fields_f;
+  const FloatUnits units{float_sl_, float_sm_};
   size_t n_in_cells = 0;
   for (const GravityExport *e : imported)
     if (e) n_in_cells += e->cells.size();
   in_fields.resize(n_in_cells * kMultipoleSize);
+  in_fields_f.resize(n_in_cells * kMultipoleSize);
   size_t c = 0;
   for (const GravityExport *e : imported) {
     if (!e) continue;
     for (const auto &q : e->particles) in_particles.add(q.x[0], q.x[1], q.x[2], q.m, q.eps);
     for (const auto &rec : e->cells) {
-      double *f = &in_fields[c++ * kMultipoleSize];
+      double *f = &in_fields[c * kMultipoleSize];
+      float *ff = &in_fields_f[c++ * kMultipoleSize];
       multipole_field(rec.moments, opt_.order, f);
-      in_cells.add(rec.center[0], rec.center[1], rec.center[2], f);
+      float_field(f, units, ff);
+      in_cells.add(rec.center[0], rec.center[1], rec.center[2], ff);
     }
   }
 
   Targets t;
-  t.resize(opt_.bucket);
+  int max_group = 0;
+  for (int g : groups_) max_group = std::max(max_group, nodes_[g].count);
+  t.resize((max_group + kLanes - 1) / kLanes * kLanes);
   Lists lists;
+  FloatTargets ft;
   double pp = 0.0, pc = 0.0;
-  for (int leaf : leaves_) {
-    const Node &nd = nodes_[leaf];
+  for (int group : groups_) {
+    const Node &nd = nodes_[group];
     t.n = nd.count;
-    for (int i = 0; i < t.n; i++) {
-      const int k = nd.first + i;
+    t.padded = (t.n + kLanes - 1) / kLanes * kLanes;
+    for (int i = 0; i < t.padded; i++) {
+      const int k = nd.first + (i < t.n ? i : 0);
       t.x[i] = x_[k];
       t.y[i] = y_[k];
       t.z[i] = z_[k];
@@ -683,10 +810,12 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
     lists.particles.clear();
     lists.cells.clear();
     walk(nd.lo, nd.hi, nd.eps_max, lists);
-    run_pp(opt_.softening, t, lists.particles);
-    run_pc(opt_, t, lists.cells);
-    run_pp(opt_.softening, t, in_particles);
-    run_pc(opt_, t, in_cells);
+    run_pp(opt_.softening, t, lists.particles, float_sl_);
+    const double centre[3] = {0.5 * (nd.lo[0] + nd.hi[0]), 0.5 * (nd.lo[1] + nd.hi[1]),
+                              0.5 * (nd.lo[2] + nd.hi[2])};
+    run_pc(opt_, t, ft, lists.cells, centre, units);
+    run_pp(opt_.softening, t, in_particles, float_sl_);
+    run_pc(opt_, t, ft, in_cells, centre, units);
     pp += double(nd.count) * (lists.particles.size() + in_particles.size());
     pc += double(nd.count) * (lists.cells.size() + in_cells.size());
     for (int i = 0; i < nd.count; i++) {

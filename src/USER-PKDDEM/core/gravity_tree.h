@@ -7,12 +7,16 @@
 // cell carries raw moments to hexadecapole about its centre of mass (multipole.h) and
 // B_max, the largest distance of its particles from that centre (bounded by both the children's
 // balls and the farthest corner of its box), and the opening radius
-// r_open = (2 / sqrt 3) B_max / theta. One walk per bucket builds a cell list (c-list) and a
+// r_open = (2 / sqrt 3) B_max / theta. The targets of a group (the largest cells of at most
+// 128 particles, or a larger leaf) share one walk, which builds a cell list (c-list) and a
 // particle list (p-list): a cell is accepted (c-list) when the distance from its centre of
-// mass to the nearest point of the bucket's box exceeds r_open, so the test holds for every
-// particle of the bucket; otherwise it is opened, and an opened leaf's particles go on the
+// mass to the nearest point of the group's box exceeds r_open, so the test holds for every
+// particle of the group; otherwise it is opened, and an opened leaf's particles go on the
 // p-list. Accepted cells with few particles also go on the p-list: that is exact and cheaper
 // than a multipole. theta = 0 opens everything (exact direct summation).
+// Precision: particle-particle terms are double (1/sqrt from a float seed and a Newton step,
+// relative error ~1e-14); cell-particle terms are evaluated in single precision in scaled
+// units, adding ~1e-7 rms relative force error, far below the multipole truncation error.
 //
 // Softening: per pair eps_ij = (eps_i + eps_j) / 2, pkdgrav's choice (its "twoh = h_i + h_j").
 //   spline:  Hernquist & Katz 1989 / Monaghan kernel, exactly Newtonian for r >= 2 eps_ij.
@@ -147,7 +151,9 @@ class GravityTree {
   std::vector<Node> nodes_;
   std::vector<double> moments_;                  // 35 per node, raw, about its cm
   std::vector<double> field_;                    // 35 per node, multipole_field
-  std::vector<int> leaves_;
+  std::vector<int> groups_;                      // cells whose particles share one walk
+  std::vector<float> field_f_;                   // 35 per node, field_ in float kernel units
+  double float_sl_ = 1.0, float_sm_ = 1.0;       // those units: powers of two ~ 1/size, 1/mass
 };
 
 // Exact O(N^2) reference with the same softening (non-periodic).

@@ -1,6 +1,7 @@
 #include "multipole.h"
 
 #include <array>
+#include <vector>
 
 namespace pkddem {
 
@@ -109,30 +110,95 @@ void multipole_add_point(double *mom, int order, const Vec3 &d, double mass)
   for (int i = 0; i < size; i++) mom[i] += mass * mono[i];
 }
 
+namespace {
+
+// multipole_shift_add and multipole_field are linear in the moments: their coefficients are
+// tabulated once (from the generic formulas below) as sparse lists of terms ordered by the
+// output entry, so a cell costs a few hundred multiply-adds.
+struct ShiftTerm {
+  int in, power;    // moment entry and shift monomial entry
+  double coef;      // binomial product
+};
+struct LinearTerm {
+  int in;
+  double coef;
+};
+struct FastTables {
+  std::vector<ShiftTerm> shift;
+  int shift_end[kMultipoleSize + 1]{};    // terms of output o: [shift_end[o], shift_end[o + 1])
+  std::vector<LinearTerm> field;
+  int field_end[kMultipoleSize + 1]{};
+};
+
+void field_generic(const double *mom, int order, double *field);
+
+const FastTables &fast_tables()
+{
+  static const FastTables f = [] {
+    FastTables t;
+    const Tables &tab = tables();
+    for (int o = 0; o < kMultipoleSize; o++) {
+      t.shift_end[o] = static_cast<int>(t.shift.size());
+      const Monomial &e = tab.monomial[o];
+      for (int i = 0; i <= e.a; i++)
+        for (int j = 0; j <= e.b; j++)
+          for (int k = 0; k <= e.c; k++)
+            t.shift.push_back({tab.index[i][j][k], tab.index[e.a - i][e.b - j][e.c - k],
+                               binomial(e.a, i) * binomial(e.b, j) * binomial(e.c, k)});
+    }
+    t.shift_end[kMultipoleSize] = static_cast<int>(t.shift.size());
+    // field = A mom, A block-diagonal by degree: column i is the field of the unit moment i
+    double a[kMultipoleSize][kMultipoleSize];    // a[i][o]
+    for (int i = 0; i < kMultipoleSize; i++) {
+      double unit[kMultipoleSize] = {};
+      unit[i] = 1.0;
+      field_generic(unit, kMultipoleMaxOrder, a[i]);
+    }
+    for (int o = 0; o < kMultipoleSize; o++) {
+      t.field_end[o] = static_cast<int>(t.field.size());
+      for (int i = 0; i < kMultipoleSize; i++)
+        if (a[i][o] != 0.0) t.field.push_back({i, a[i][o]});
+    }
+    t.field_end[kMultipoleSize] = static_cast<int>(t.field.size());
+    return t;
+  }();
+  return f;
+}
+
+}    // namespace
+
 void multipole_shift_add(const double *mom, int order, const Vec3 &shift, double *out)
 {
-  const Tables &t = tables();
-  double sx[5], sy[5], sz[5];
-  sx[0] = sy[0] = sz[0] = 1.0;
-  for (int k = 1; k < 5; k++) {
-    sx[k] = sx[k - 1] * shift.x;
-    sy[k] = sy[k - 1] * shift.y;
-    sz[k] = sz[k - 1] * shift.z;
-  }
+  const FastTables &t = fast_tables();
+  double s[kMultipoleSize];
+  monomials(shift, s);
   const int size = multipole_size(order);
   for (int o = 0; o < size; o++) {
-    const Monomial &e = t.monomial[o];
     double sum = 0.0;
-    for (int i = 0; i <= e.a; i++)
-      for (int j = 0; j <= e.b; j++)
-        for (int k = 0; k <= e.c; k++)
-          sum += binomial(e.a, i) * binomial(e.b, j) * binomial(e.c, k) * sx[e.a - i] *
-              sy[e.b - j] * sz[e.c - k] * mom[t.index[i][j][k]];
+    for (int q = t.shift_end[o]; q < t.shift_end[o + 1]; q++) {
+      const ShiftTerm &term = t.shift[q];
+      sum += term.coef * s[term.power] * mom[term.in];
+    }
     out[o] += sum;
   }
 }
 
 void multipole_field(const double *mom, int order, double *field)
+{
+  const FastTables &t = fast_tables();
+  const int size = multipole_size(order);
+  for (int o = 0; o < size; o++) {
+    double sum = 0.0;
+    for (int q = t.field_end[o]; q < t.field_end[o + 1]; q++)
+      sum += t.field[q].coef * mom[t.field[q].in];
+    field[o] = sum;
+  }
+  for (int o = size; o < kMultipoleSize; o++) field[o] = 0.0;
+}
+
+namespace {
+
+void field_generic(const double *mom, int order, double *field)
 {
   for (int i = 0; i < kMultipoleSize; i++) field[i] = 0.0;
   double p[kMultipoleSize], lap[kMultipoleSize], lap2[kMultipoleSize], tmp[kMultipoleSize],
@@ -158,6 +224,8 @@ void multipole_field(const double *mom, int order, double *field)
     }
   }
 }
+
+}    // namespace
 
 void multipole_evaluate(const double *field, int order, const Vec3 &r, double &pot, Vec3 &acc)
 {
