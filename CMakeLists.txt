@@ -63,6 +63,22 @@ set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)
 
+# pkddem-liggghts (src/LIGGGHTS/, docs/liggghts.md): LIGGGHTS 3.8 with pkddem's styles, where
+# Debian's liggghts, libliggghts-dev and libopenmpi-dev are installed. A project of its own, built
+# into build/liggghts/ by Debian's Open MPI mpicxx: never mixed with the MPICH wheel above.
+find_library(PKDDEM_LIGGGHTS_LIBRARY liggghts)
+if(EXISTS /usr/include/liggghts/lammps.h AND PKDDEM_LIGGGHTS_LIBRARY AND EXISTS /usr/bin/mpicxx)
+  include(ExternalProject)
+  ExternalProject_Add(pkddem-liggghts
+    SOURCE_DIR "${CMAKE_SOURCE_DIR}/src/LIGGGHTS"
+    BINARY_DIR "${CMAKE_BINARY_DIR}/liggghts"
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=/usr/bin/mpicxx -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS 1)
+else()
+  message(STATUS "pkddem: no LIGGGHTS 3.8 (liggghts, libliggghts-dev): pkddem-liggghts not built")
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

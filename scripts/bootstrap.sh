@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Installs what pkddem needs and builds the plugin. Idempotent: each step is skipped when done.
-#   Debian packages -> .venv (pinned LAMMPS + MPICH wheels, numpy, matplotlib) -> build/ (CMake)
+#   Debian packages -> .venv (pinned LAMMPS + MPICH wheels, numpy, matplotlib) -> build/ (CMake;
+#   with LIGGGHTS installed it also builds build/liggghts/pkddem-liggghts, on Debian's Open MPI)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 
-DEBIAN_PACKAGES=(cmake g++ ninja-build libgtest-dev python3-venv)
+# liggghts, libliggghts-dev (LIGGGHTS 3.8) and libopenmpi-dev (its MPI): for pkddem-liggghts
+DEBIAN_PACKAGES=(cmake g++ ninja-build libgtest-dev python3-venv liggghts libliggghts-dev libopenmpi-dev)
 missing=()
 for pkg in "${DEBIAN_PACKAGES[@]}"; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")

@@ -8,7 +8,7 @@
 
 #include "pkddem_units.h"
 
-#include "pkddem_error.h"
+#include "engine_compat.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -435,10 +435,10 @@ void FixHsdem::drift(double dt)
     if (!started) {
       const auto &o = engine.overlaps().front();
       if (o.j < 0)
-        pkddem_error_one(lmp, FLERR, "Fix hsdem: atom {} overlaps wall {} by {:.6g} at step {} (overlap "
+        pkdcompat::error_one(lmp, FLERR, "Fix hsdem: atom {} overlaps wall {} by {:.6g} at step {} (overlap "
                    "error; use overlap repel, adjust or ignore to go on)", o.tag_i, o.wall + 1,
                    o.depth, update->ntimestep);
-      pkddem_error_one(lmp, FLERR, "Fix hsdem: atoms {} and {} overlap by {:.6g} at step {} (overlap "
+      pkdcompat::error_one(lmp, FLERR, "Fix hsdem: atoms {} and {} overlap by {:.6g} at step {} (overlap "
                  "error; use overlap repel, adjust or ignore to go on)", o.tag_i, o.tag_j,
                  o.depth, update->ntimestep);
     }
@@ -526,7 +526,7 @@ void FixHsdem::run_events(HsdemDrift &engine)
     MPI_Bcast(message.data(), size, MPI_DOUBLE, winner, world);
     apply_event(engine, message);
   }
-  if (engine.failed()) pkddem_error_one(lmp, FLERR, "Fix hsdem: {}", engine.error());
+  if (engine.failed()) pkdcompat::error_one(lmp, FLERR, "Fix hsdem: {}", engine.error());
 }
 
 void FixHsdem::event_key(const HsdemDrift &engine, const HsdemEvent &ev, double *key) const

@@ -1,4 +1,5 @@
-/* pkddem: fix PKDDEM/SSDEM/STATE (internal, created by pair_style ssdem). */
+/* pkddem: fix PKDDEM/SSDEM/STATE (internal, created by pair_style ssdem), for LAMMPS and
+   LIGGGHTS 3.8 (see the header). */
 
 #include "fix_ssdem_state.h"
 
@@ -24,19 +25,26 @@ FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
   restart_peratom = 1;
   create_attribute = 1;
+#if PKDDEM_LIGGGHTS
+  // LIGGGHTS resets every atom of a just-created fix with set_arrays at the next run's setup,
+  // after that setup's forces, and so would erase the state this fix already set (or read
+  // from a restart file): its atoms are initialised here instead
+  just_created = 0;
+#else
   maxexchange_dynamic = 1;
   maxexchange = 3 * NV + 1;
+#endif
   comm_forward = 2 * NV;    // at most drift and predicted
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
+  atom->add_callback(pkdcompat::ATOM_GROW);
+  atom->add_callback(pkdcompat::ATOM_RESTART);
 }
 
 FixSsdemState::~FixSsdemState()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
+  atom->delete_callback(id, pkdcompat::ATOM_GROW);
+  atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   memory->destroy(drift);
   memory->destroy(predicted);
   memory->destroy(end_step);
@@ -44,8 +52,12 @@ FixSsdemState::~FixSsdemState()
 
 int FixSsdemState::setmask()
 {
+#if PKDDEM_LIGGGHTS    // no post_neighbor hook in LIGGGHTS (see the header)
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | PRE_FORCE | END_OF_STEP | POST_RUN;
+#else
   return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | PRE_FORCE |
       END_OF_STEP | POST_RUN;
+#endif
 }
 
 // Only for the pair style that created this fix, while it is the active one, and only for
@@ -66,10 +78,25 @@ void FixSsdemState::save_history()
 {
   if (!keeps_history()) return;
   pair->save_history(store);
-  maxexchange = 3 * NV + store.max_packed_size(atom->nlocal);
+  // the most one atom sends when it migrates
+  pkdcompat::set_maxexchange(this, comm, 3 * NV + store.max_packed_size(atom->nlocal));
 }
 
-// before atoms migrate, the list's slots are copied to the atoms that travel
+// before atoms migrate, the list's slots are copied to the atoms that travel; between runs
+// (write_restart, changes to atoms) the atoms must hold the history
+#if PKDDEM_LIGGGHTS    // no post_neighbor: a new list follows, into which the pair reloads them
+void FixSsdemState::pre_exchange()
+{
+  save_history();
+  list_generation++;
+}
+
+void FixSsdemState::post_run()
+{
+  save_history();
+  list_generation++;
+}
+#else
 void FixSsdemState::pre_exchange() { save_history(); }
 
 void FixSsdemState::post_neighbor()
@@ -77,8 +104,8 @@ void FixSsdemState::post_neighbor()
   if (keeps_history()) pair->load_history(store);
 }
 
-// between runs (write_restart, changes to atoms) the atoms must hold the history
 void FixSsdemState::post_run() { save_history(); }
+#endif
 
 /* ----------------------------------------------------------------------
    velocity prediction. end_of_step records v(t). pre_force, with v = v(t+h/2), takes it as
@@ -114,7 +141,7 @@ void FixSsdemState::setup_pre_force(int)
     }
   }
   comm_drift = true;
-  comm->forward_comm(this, 2 * NV);
+  pkdcompat::forward_comm(comm, this, 2 * NV);
 }
 
 void FixSsdemState::setup(int)
@@ -135,7 +162,7 @@ void FixSsdemState::pre_force(int)
     }
   }
   comm_drift = false;
-  comm->forward_comm(this, NV);
+  pkdcompat::forward_comm(comm, this, NV);
 }
 
 void FixSsdemState::end_of_step()

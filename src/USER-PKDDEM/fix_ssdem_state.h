@@ -3,10 +3,12 @@
    - the contact history (core/contact_history_store.h);
    - the velocities of the last force evaluation and of the end of the last step, from which
      S12's predicted velocities at the force's time are made for the dashpots, and with which
-     a new run's setup (after a run break or read_restart) repeats the last step's forces. */
+     a new run's setup (after a run break or read_restart) repeats the last step's forces.
+   For LAMMPS and LIGGGHTS 3.8 (PKDDEM_LIGGGHTS, see engine_compat.h). */
 #ifndef LMP_FIX_SSDEM_STATE_H
 #define LMP_FIX_SSDEM_STATE_H
 
+#include "engine_compat.h"
 #include "fix.h"
 
 #include "core/contact_history_store.h"
@@ -27,14 +29,40 @@ class FixSsdemState : public Fix {
 
   FixSsdemState(class LAMMPS *, int, char **);
   ~FixSsdemState() override;
+  static Fix *creator(LAMMPS *lmp, int narg, char **arg)
+  {
+    return new FixSsdemState(lmp, narg, arg);
+  }
   int setmask() override;
   void setup_pre_force(int) override;
   void setup(int) override;
-  void setup_post_neighbor() override { post_neighbor(); }
   void pre_exchange() override;
   void min_pre_exchange() override { pre_exchange(); }
+#if PKDDEM_LIGGGHTS
+  // LIGGGHTS has no post_neighbor hook: this fix counts neighbor-list builds at the
+  // pre_exchange that precedes each (and one more at each run's end), and the pair style
+  // reloads its slots when the count moves (slots filled under an older count are stale, and
+  // the store is the record). Its fix communication has older names, and pack_comm returns
+  // the values per atom, not in all.
+  void setup_pre_exchange() override { pre_exchange(); }
+  void min_setup_pre_exchange() override { pre_exchange(); }
+  bigint list_generation = 0;
+  int pack_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override
+  {
+    pack_forward_comm(n, list, buf, pbc_flag, pbc);
+    return comm_drift ? 2 * NV : NV;
+  }
+  void unpack_comm(int n, int first, double *buf) override { unpack_forward_comm(n, first, buf); }
+  int pack_forward_comm(int, int *, double *, int, int *);
+  void unpack_forward_comm(int, int, double *);
+  FmtError error{Pointers::error};
+#else
+  void setup_post_neighbor() override { post_neighbor(); }
   void post_neighbor() override;
   void min_post_neighbor() override { post_neighbor(); }
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+#endif
   void pre_force(int) override;
   void end_of_step() override;
   void post_run() override;
@@ -49,8 +77,6 @@ class FixSsdemState : public Fix {
   void unpack_restart(int, int) override;
   int size_restart(int) override;
   int maxsize_restart() override;
-  int pack_forward_comm(int, int *, double *, int, int *) override;
-  void unpack_forward_comm(int, int, double *) override;
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
   pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory

@@ -5,7 +5,7 @@
 
 #include "pair_ssdem.h"
 
-#include "pkddem_error.h"
+#include "engine_compat.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -202,7 +202,7 @@ void FixWallPkd::contacts(bool advance)
         continue;
       }
       if (touch.overlap > fatal * radius[i])
-        pkddem_error_one(lmp, FLERR, "Fix wall/pkd: atom {} overlaps wall {} by {:.3g} of its radius, beyond "
+        pkdcompat::error_one(lmp, FLERR, "Fix wall/pkd: atom {} overlaps wall {} by {:.3g} of its radius, beyond "
                    "pair ssdem's overlap/error {}; reduce the timestep or stiffen the wall",
                    atom->tag[i], w + 1, touch.overlap / radius[i], fatal);
 

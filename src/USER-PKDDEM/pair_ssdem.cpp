@@ -1,5 +1,6 @@
 /* pkddem: pair_style ssdem. The contact law lives in core/ssdem_contact.h; this file maps
-   LAMMPS atoms, neighbor lists, commands and restart files onto it. */
+   LAMMPS (or LIGGGHTS 3.8: PKDDEM_LIGGGHTS, see engine_compat.h) atoms, neighbor lists,
+   commands and restart files onto it. */
 
 #include "pair_ssdem.h"
 
@@ -17,7 +18,6 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "update.h"
-#include "utils.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,7 +43,7 @@ PairSSDEM::PairSSDEM(LAMMPS *lmp) :
 {
   single_enable = 1;
   restartinfo = 1;
-  finitecutflag = 1;
+  pkdcompat::set_finite_cutoff(this);
   no_virial_fdotr_compute = 1;    // forces go to owned atoms only: tally pairwise
   single_extra = NSINGLE;
   svector = new double[NSINGLE];
@@ -52,15 +52,16 @@ PairSSDEM::PairSSDEM(LAMMPS *lmp) :
   // pre_exchange must run before any fix defined later (fix pour, fix evaporate) adds or
   // removes atoms while the neighbor list is still valid. The fix itself is made at the first
   // init: after read_restart, which creates this style before it reads the atoms, only a fix
-  // made then receives the per-atom state stored in the restart file.
-  modify->add_fix(std::string(STATE_FIX_ID) + "_PLACEHOLDER all DUMMY");
+  // made then receives the per-atom state stored in the restart file. (LIGGGHTS has no
+  // placeholder fix: there the state fix is appended to the fix list at the first init.)
+  pkdcompat::add_placeholder_fix(modify, std::string(STATE_FIX_ID) + "_PLACEHOLDER");
 }
 
 PairSSDEM::~PairSSDEM()
 {
   delete[] svector;
   for (const std::string &id : {std::string(STATE_FIX_ID), std::string(STATE_FIX_ID) + "_PLACEHOLDER"})
-    if (modify->get_fix_by_id(id)) modify->delete_fix(id);
+    if (pkdcompat::get_fix_by_id(modify, id)) pkdcompat::delete_fix(modify, id);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -217,13 +218,9 @@ void PairSSDEM::init_style()
     local_mass[t] = std::min(local_mass[t], atom->rmass[i]);
   }
   // atoms still to come: fixes that insert them (fix pour, fix deposit) report their radius
-  for (Fix *ifix : modify->get_fix_list()) {
-    for (int t = 1; t <= ntypes; t++) {
-      int itype = t;
-      const auto *inserted = static_cast<const double *>(ifix->extract("radius", itype));
-      if (inserted) local_rad[t] = std::max(local_rad[t], *inserted);
-    }
-  }
+  for (Fix *ifix : pkdcompat::fix_list(modify))
+    for (int t = 1; t <= ntypes; t++)
+      local_rad[t] = std::max(local_rad[t], pkdcompat::inserted_radius(ifix, t));
   MPI_Allreduce(local_rad.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(local_mass.data(), min_mass.data(), ntypes + 1, MPI_DOUBLE, MPI_MIN, world);
   const double rad_all = *std::max_element(maxrad.begin(), maxrad.end());
@@ -252,14 +249,14 @@ void PairSSDEM::init_style()
 
   if (!fix_state) {
     fix_state = dynamic_cast<FixSsdemState *>(
-        modify->replace_fix(std::string(STATE_FIX_ID) + "_PLACEHOLDER",
-                            std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
+        pkdcompat::replace_fix(modify, std::string(STATE_FIX_ID) + "_PLACEHOLDER",
+                               std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
     fix_state->pair = this;
   }
 
   // Our own newton-off list: each rank computes every contact of its owned atoms, so the
   // contact history is complete on every owner and never needs reverse communication.
-  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
+  pkdcompat::request_newton_off_size_list(neighbor, this, force);
   slots_built_at = -1;
   overlap_warnings = 0;
   worst_warned_overlap = overlap_warn / 1.25;
@@ -322,6 +319,16 @@ SsdemSphere PairSSDEM::sphere(int i) const
 
 /* ---------------------------------------------------------------------- */
 
+// the neighbor list's generation, which the slots must match (inline: called per step)
+#if PKDDEM_LIGGGHTS    // no post_neighbor hook in LIGGGHTS: the state fix counts list builds
+inline bigint PairSSDEM::list_generation() const
+{
+  return fix_state ? fix_state->list_generation : -2;
+}
+#else
+inline bigint PairSSDEM::list_generation() const { return neighbor->ncalls; }
+#endif
+
 void PairSSDEM::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -340,7 +347,7 @@ template <bool Damping, bool Friction, bool Rolling, bool Twisting>
 void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
 {
   constexpr bool kHistory = Friction || Rolling || Twisting;
-  if (kHistory && slots_built_at != neighbor->ncalls) load_history(fix_state->store);
+  if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
 
   double **x = atom->x;
   double **f = atom->f;
@@ -440,9 +447,11 @@ void PairSSDEM::overlap_alarm(int i, int j, double overlap, double radius) const
   const double ratio = frac / overlap_warn;
   const double kn_safe = params_of(atom->type[i], atom->type[j]).kn * ratio * ratio;
   if (frac > overlap_error)
-    error->one(FLERR, "Pair style ssdem: atoms {} and {} overlap by {:.3g} of the smaller radius,"
-               " beyond overlap/error {}; reduce the timestep or raise kn to about {:.3g}",
-               atom->tag[i], atom->tag[j], frac, overlap_error, kn_safe);
+    pkdcompat::error_one(lmp, FLERR,
+                         "Pair style ssdem: atoms {} and {} overlap by {:.3g} of the smaller "
+                         "radius, beyond overlap/error {}; reduce the timestep or raise kn to "
+                         "about {:.3g}",
+                         atom->tag[i], atom->tag[j], frac, overlap_error, kn_safe);
   // warn on each new worst overlap (25% steps), a handful of times per run and rank
   if (frac > 1.25 * worst_warned_overlap && overlap_warnings < 10) {
     worst_warned_overlap = frac;
@@ -486,13 +495,13 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
       }
     }
   }
-  slots_built_at = neighbor->ncalls;
+  slots_built_at = list_generation();
 }
 
 void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
 {
   // slots of an older list than the current one: the store is already the only record
-  if (slots_built_at != neighbor->ncalls) return;
+  if (slots_built_at != list_generation()) return;
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) store.clear(i);
   history_dirty = false;
@@ -515,7 +524,7 @@ void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
 
 const SsdemHistory *PairSSDEM::history_of(int i, int j) const
 {
-  if (slots_built_at != neighbor->ncalls) return nullptr;
+  if (slots_built_at != list_generation()) return nullptr;
   for (int pass = 0; pass < 2; pass++, std::swap(i, j)) {
     if (i >= static_cast<int>(slot_of_atom.size()) || slot_of_atom[i] < 0) continue;
     const int ii = slot_of_atom[i];

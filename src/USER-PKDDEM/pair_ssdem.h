@@ -1,7 +1,9 @@
-/* pkddem: pair_style ssdem, the LAMMPS adapter around core/ssdem_contact.h. */
+/* pkddem: pair_style ssdem, the LAMMPS and LIGGGHTS 3.8 adapter around core/ssdem_contact.h
+   (LIGGGHTS's differences: engine_compat.h and the `#if PKDDEM_LIGGGHTS` blocks). */
 #ifndef LMP_PAIR_SSDEM_H
 #define LMP_PAIR_SSDEM_H
 
+#include "engine_compat.h"
 #include "pair.h"
 
 #include "core/contact_history_store.h"
@@ -18,6 +20,7 @@ class PairSSDEM : public Pair {
  public:
   PairSSDEM(class LAMMPS *);
   ~PairSSDEM() override;
+  static Pair *creator(LAMMPS *lmp) { return new PairSSDEM(lmp); }
 
   void compute(int, int) override;
   void settings(int, char **) override;
@@ -26,9 +29,24 @@ class PairSSDEM : public Pair {
   double init_one(int, int) override;
   double single(int, int, int, int, double, double, double, double &) override;
   void write_restart(FILE *) override;
-  void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
+#if PKDDEM_LIGGGHTS
+  // LIGGGHTS 3.8's Pair: restart readers that also take the file's version (unused), no
+  // ev_init, and no fmt-style error messages (FmtError, liggghts_compat.h)
+  void read_restart(FILE *fp, int, int) override { read_restart(fp); }
+  void read_restart_settings(FILE *fp, int, int) override { read_restart_settings(fp); }
+  void read_restart(FILE *);
+  void read_restart_settings(FILE *);
+  void ev_init(int eflag, int vflag)
+  {
+    if (eflag || vflag) ev_setup(eflag, vflag);
+    else evflag = vflag_fdotr = 0;
+  }
+  FmtError error{Pointers::error};
+#else
+  void read_restart(FILE *) override;
   void read_restart_settings(FILE *) override;
+#endif
   double memory_usage() override;
 
   // Contact history between the neighbor list's per-pair slots and the per-atom store
@@ -86,7 +104,8 @@ class PairSSDEM : public Pair {
   std::vector<unsigned char> touching;    // per slot: in contact at the last evaluation
   std::vector<int> first_slot;       // per ilist position, size inum + 1
   std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1
-  bigint slots_built_at;    // neighbor->ncalls when the slots were filled
+  bigint slots_built_at;    // list_generation() when the slots were filled
+  bigint list_generation() const;    // counts neighbor-list builds
   bool history_dirty;
   mutable int overlap_warnings;
   mutable double worst_warned_overlap;

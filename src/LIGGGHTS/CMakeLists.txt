@@ -1,0 +1,44 @@
+# pkddem-liggghts: LIGGGHTS 3.8 (Debian's liggghts + libliggghts-dev, Open MPI) with pkddem's
+# styles. A project of its own, configured with Debian's Open MPI wrapper as the compiler, so that
+# no part of it sees the MPICH wheel that the LAMMPS plugin is built on:
+#   cmake -S src/LIGGGHTS -B build/liggghts -G Ninja -DCMAKE_CXX_COMPILER=/usr/bin/mpicxx
+# (the top-level CMakeLists.txt does this as target pkddem-liggghts when LIGGGHTS is present).
+cmake_minimum_required(VERSION 3.20)
+if(NOT CMAKE_CXX_COMPILER)
+  set(CMAKE_CXX_COMPILER /usr/bin/mpicxx)
+endif()
+project(pkddem_liggghts VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_path(LIGGGHTS_INCLUDE_DIR lammps.h PATHS /usr/include/liggghts NO_DEFAULT_PATH REQUIRED)
+find_library(LIGGGHTS_LIBRARY NAMES liggghts REQUIRED)
+set(PKDDEM_SRC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+
+# The engine-free kernels, compiled again here with this project's compiler: they use no MPI and
+# no engine type, so the LAMMPS plugin and this launcher share every line of physics.
+add_library(pkddem_core_liggghts STATIC
+  ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_contact.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_material.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/contact_history_store.cpp)
+target_include_directories(pkddem_core_liggghts PUBLIC ${PKDDEM_SRC}/USER-PKDDEM)
+target_compile_options(pkddem_core_liggghts PRIVATE -Wall -Wextra)
+
+# The adapters, the LAMMPS plugin's own sources compiled for LIGGGHTS (PKDDEM_LIGGGHTS: their
+# engine differences are in USER-PKDDEM/engine_compat.h, which then includes liggghts_compat.h
+# from here), and the launcher that registers them.
+add_executable(pkddem-liggghts
+  main.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/pair_ssdem.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_ssdem_state.cpp)
+target_include_directories(pkddem-liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
+target_compile_definitions(pkddem-liggghts PRIVATE PKDDEM_LIGGGHTS=1
+  PKDDEM_VERSION="${PROJECT_VERSION}" OMPI_SKIP_MPICXX)
+# LIGGGHTS's headers are old code: keep its warnings out, ours in
+target_compile_options(pkddem-liggghts PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(pkddem-liggghts PRIVATE pkddem_core_liggghts ${LIGGGHTS_LIBRARY})

@@ -1,0 +1,96 @@
+/* pkddem: the engine API that pair_ssdem and fix_ssdem_state use where LAMMPS 22Jul2025 and
+   LIGGGHTS 3.8 differ, under one set of names (LAMMPS_NS::pkdcompat). For LAMMPS each is the
+   member call it names; a build with PKDDEM_LIGGGHTS=1 (src/LIGGGHTS/CMakeLists.txt) takes them,
+   and the modern conveniences LIGGGHTS lacks (utils::, fmt-style errors), from
+   src/LIGGGHTS/liggghts_compat.h. What no function can hide is in `#if PKDDEM_LIGGGHTS` blocks
+   of the adapters themselves. */
+#ifndef PKDDEM_ENGINE_COMPAT_H
+#define PKDDEM_ENGINE_COMPAT_H
+
+#ifndef PKDDEM_LIGGGHTS
+#define PKDDEM_LIGGGHTS 0
+#endif
+
+#if PKDDEM_LIGGGHTS
+#include "liggghts_compat.h"
+#else
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "lammps.h"
+#include "fix.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "utils.h"
+
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace LAMMPS_NS {
+class Force;
+
+namespace pkdcompat {
+
+// fixes: by ID, all of them, a DUMMY fix holding a place in the fix list and its replacement
+inline Fix *get_fix_by_id(Modify *modify, const std::string &id)
+{
+  return modify->get_fix_by_id(id);
+}
+inline void delete_fix(Modify *modify, const std::string &id) { modify->delete_fix(id); }
+inline const std::vector<Fix *> &fix_list(Modify *modify) { return modify->get_fix_list(); }
+inline void add_placeholder_fix(Modify *modify, const std::string &id)
+{
+  modify->add_fix(id + " all DUMMY");
+}
+inline Fix *replace_fix(Modify *modify, const std::string &placeholder, const std::string &line)
+{
+  return modify->replace_fix(placeholder, line);
+}
+
+// the largest radius of type t that a fix will insert (fix pour, fix deposit), or 0
+inline double inserted_radius(Fix *fix, int t)
+{
+  int itype = t;
+  const auto *inserted = static_cast<const double *>(fix->extract("radius", itype));
+  return inserted ? *inserted : 0.0;
+}
+
+// the pair's cutoff depends on the atoms' finite sizes
+inline void set_finite_cutoff(Pair *pair) { pair->finitecutflag = 1; }
+
+// a size-based (granular) neighbor list with newton off: every pair of owned atoms, once
+inline void request_newton_off_size_list(Neighbor *neighbor, Pair *pair, Force *)
+{
+  neighbor->add_request(pair, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
+}
+
+// per-atom arrays of a fix: the atom callbacks, the most values one migrating atom sends, and
+// forward communication of `size` values per atom
+constexpr int ATOM_GROW = Atom::GROW;
+constexpr int ATOM_RESTART = Atom::RESTART;
+inline void set_maxexchange(Fix *fix, Comm *, int size) { fix->maxexchange = size; }
+inline void forward_comm(Comm *comm, Fix *fix, int size) { comm->forward_comm(fix, size); }
+
+// error->one, whose message LAMMPS prints only on a rank with a screen (rank 0): a rank without
+// one writes it to stderr first, so that it is not lost when the job aborts.
+template <typename... Args>
+[[noreturn]] void error_one(LAMMPS *lmp, const std::string &file, int line,
+                            const std::string &format, Args &&...args)
+{
+  const std::string message = fmt::format(fmt::runtime(format), std::forward<Args>(args)...);
+  if (!lmp->screen) {
+    fprintf(stderr, "ERROR on proc %d: %s\n", lmp->comm->me, message.c_str());
+    fflush(stderr);
+  }
+  lmp->error->one(file, line, message);
+}
+
+}    // namespace pkdcompat
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
