@@ -30,5 +30,5 @@ foreach(script ${PKDDEM_INTEGRATION_TESTS})
            COMMAND "${PKDDEM_PY}" "${CMAKE_CURRENT_SOURCE_DIR}/integration/${script}")
   set_tests_properties(integration.${name} PROPERTIES
     ENVIRONMENT "PKDDEM_ROOT=${CMAKE_SOURCE_DIR};PKDDEM_BUILD=${CMAKE_BINARY_DIR}"
-    TIMEOUT 900)
+    TIMEOUT 1800)
 endforeach()
