@@ -24,9 +24,19 @@ set(PKDDEM_SRC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 add_library(pkddem_core_liggghts STATIC
   ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_contact.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_material.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/contact_history_store.cpp)
+  ${PKDDEM_SRC}/USER-PKDDEM/core/contact_history_store.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/wall_geometry.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/wall_spec.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/multipole.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_tree.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp)
 target_include_directories(pkddem_core_liggghts PUBLIC ${PKDDEM_SRC}/USER-PKDDEM)
 target_compile_options(pkddem_core_liggghts PRIVATE -Wall -Wextra)
+# as in the top-level CMakeLists.txt: the tree walk's kernels vectorise only without errno and
+# trapping semantics
+set_source_files_properties(${PKDDEM_SRC}/USER-PKDDEM/core/gravity_tree.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 
 # The adapters, the LAMMPS plugin's own sources compiled for LIGGGHTS (PKDDEM_LIGGGHTS: their
 # engine differences are in USER-PKDDEM/engine_compat.h, which then includes liggghts_compat.h
@@ -34,7 +44,9 @@ target_compile_options(pkddem_core_liggghts PRIVATE -Wall -Wextra)
 add_executable(pkddem-liggghts
   main.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/pair_ssdem.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/fix_ssdem_state.cpp)
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_ssdem_state.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_wall_pkd.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_gravity_tree.cpp)
 target_include_directories(pkddem-liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
 target_compile_definitions(pkddem-liggghts PRIVATE PKDDEM_LIGGGHTS=1

@@ -1,7 +1,8 @@
 /* pkddem: LIGGGHTS 3.8's side of src/USER-PKDDEM/engine_compat.h, which includes it when
    PKDDEM_LIGGGHTS=1. LIGGGHTS's API is LAMMPS's of about 2013; this header gives the shared
-   adapters (src/USER-PKDDEM/pair_ssdem.*, fix_ssdem_state.*) the modern names they use:
-   - utils::numeric / logical / bounds / sfread / get_potential_file_path;
+   adapters (src/USER-PKDDEM/pair_ssdem.*, fix_ssdem_state.*, fix_wall_pkd.*,
+   fix_gravity_tree.*) the modern names they use:
+   - utils::numeric / inumeric / logical / bounds / sfread / get_potential_file_path;
    - FmtError: error->all(FLERR, "... {} ...", args...) with fmt-style "{}" and "{:.6g}" fields,
      for an adapter class that declares `FmtError error{Pointers::error};` (it hides the
      engine's plain Error pointer);
@@ -24,6 +25,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -143,6 +145,17 @@ inline double numeric(const char *file, int line, const std::string &str, bool, 
   return v;
 }
 
+inline int inumeric(const char *file, int line, const std::string &str, bool, LAMMPS *lmp)
+{
+  char *end = nullptr;
+  errno = 0;
+  const long v = std::strtol(str.c_str(), &end, 10);
+  if (str.empty() || *end != '\0' || errno == ERANGE || v < INT_MIN || v > INT_MAX)
+    lmp->error->all(file, line, pkdcompat::format("Expected integer parameter instead of {} in "
+                                                  "input script or data file", str).c_str());
+  return static_cast<int>(v);
+}
+
 inline int logical(const char *file, int line, const std::string &str, bool, LAMMPS *lmp)
 {
   if (str == "yes" || str == "on" || str == "true" || str == "1") return 1;
@@ -240,6 +253,9 @@ inline double inserted_radius(Fix *fix, int t)
   const auto *inserted = static_cast<const double *>(fix->extract("radius", itype));
   return std::max(inserted ? *inserted : 0.0, fix->max_rad(t));
 }
+
+// any LIGGGHTS fix's scalar may be added to the potential energy (fix_modify energy yes)
+inline void allow_energy_contribution(Fix *) {}
 
 // (LIGGGHTS's Pair has no finitecutflag)
 inline void set_finite_cutoff(Pair *) {}

@@ -3,7 +3,9 @@
    instance from the command line (every LIGGGHTS option passes through), adds pkddem's
    creators to those maps and runs the input script, as /usr/bin/liggghts does. */
 
+#include "fix_gravity_tree.h"
 #include "fix_ssdem_state.h"
+#include "fix_wall_pkd.h"
 #include "pair_ssdem.h"
 
 #include "force.h"
@@ -35,7 +37,10 @@ template struct FixMapAccess<&Modify::fix_map>;
 static void register_styles(LAMMPS *lmp)
 {
   (*lmp->force->pair_map)["ssdem"] = &PairSSDEM::creator;
-  (*fix_map_of(*lmp->modify))[FixSsdemState::STYLE] = &FixSsdemState::creator;
+  FixMap &fixes = *fix_map_of(*lmp->modify);
+  fixes[FixSsdemState::STYLE] = &FixSsdemState::creator;
+  fixes["wall/pkd"] = &FixWallPkd::creator;
+  fixes["gravity/tree"] = &FixGravityTree::creator;
 }
 
 int main(int argc, char **argv)
@@ -46,7 +51,7 @@ int main(int argc, char **argv)
   int me = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) {
-    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem\n";
+    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree\n";
     if (lmp->screen) std::fputs(line, lmp->screen);
     if (lmp->logfile) std::fputs(line, lmp->logfile);
   }

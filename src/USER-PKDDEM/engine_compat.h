@@ -1,9 +1,9 @@
-/* pkddem: the engine API that pair_ssdem and fix_ssdem_state use where LAMMPS 22Jul2025 and
-   LIGGGHTS 3.8 differ, under one set of names (LAMMPS_NS::pkdcompat). For LAMMPS each is the
-   member call it names; a build with PKDDEM_LIGGGHTS=1 (src/LIGGGHTS/CMakeLists.txt) takes them,
-   and the modern conveniences LIGGGHTS lacks (utils::, fmt-style errors), from
-   src/LIGGGHTS/liggghts_compat.h. What no function can hide is in `#if PKDDEM_LIGGGHTS` blocks
-   of the adapters themselves. */
+/* pkddem: the engine API that pair_ssdem, fix_ssdem_state, fix_wall_pkd and fix_gravity_tree
+   use where LAMMPS 22Jul2025 and LIGGGHTS 3.8 differ, under one set of names
+   (LAMMPS_NS::pkdcompat). For LAMMPS each is the member call it names; a build with
+   PKDDEM_LIGGGHTS=1 (src/LIGGGHTS/CMakeLists.txt) takes them, and the modern conveniences
+   LIGGGHTS lacks (utils::, fmt-style errors), from src/LIGGGHTS/liggghts_compat.h. What no
+   function can hide is in `#if PKDDEM_LIGGGHTS` blocks of the adapters themselves. */
 #ifndef PKDDEM_ENGINE_COMPAT_H
 #define PKDDEM_ENGINE_COMPAT_H
 
@@ -58,6 +58,9 @@ inline double inserted_radius(Fix *fix, int t)
   const auto *inserted = static_cast<const double *>(fix->extract("radius", itype));
   return inserted ? *inserted : 0.0;
 }
+
+// the fix's global scalar may be added to the potential energy (fix_modify energy yes)
+inline void allow_energy_contribution(Fix *fix) { fix->energy_global_flag = 1; }
 
 // the pair's cutoff depends on the atoms' finite sizes
 inline void set_finite_cutoff(Pair *pair) { pair->finitecutflag = 1; }

@@ -5,6 +5,8 @@
 
 #include "pkddem_units.h"
 
+#include "engine_compat.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -13,7 +15,6 @@
 #include "group.h"
 #include "memory.h"
 #include "update.h"
-#include "utils.h"
 
 #include <mpi.h>
 
@@ -21,21 +22,23 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using pkddem::GravityCellRecord;
 using pkddem::GravityExport;
+using pkddem::GravityNodeRecord;
 using pkddem::GravityParticleRecord;
 using pkddem::GravitySoftening;
 using pkddem::Vec3;
 
 namespace {
 
-constexpr int CELL_DOUBLES = sizeof(GravityCellRecord) / sizeof(double);
+constexpr int NODE_DOUBLES = sizeof(GravityNodeRecord) / sizeof(double);
 constexpr int PARTICLE_DOUBLES = sizeof(GravityParticleRecord) / sizeof(double);
-static_assert(sizeof(GravityCellRecord) % sizeof(double) == 0, "cells travel as doubles");
+static_assert(sizeof(GravityNodeRecord) % sizeof(double) == 0, "nodes travel as doubles");
 static_assert(sizeof(GravityParticleRecord) % sizeof(double) == 0, "particles travel as doubles");
 
 double seconds_since(std::chrono::steady_clock::time_point start)
@@ -130,7 +133,7 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extscalar = 1;
   extvector = 0;
-  energy_global_flag = 1;
+  pkdcompat::allow_energy_contribution(this);
   peratom_flag = 1;
   size_peratom_cols = 0;
   peratom_freq = 1;
@@ -139,12 +142,12 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
   std::fill(stats, stats + 5, 0.0);
 
   grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
+  atom->add_callback(pkdcompat::ATOM_GROW);
 }
 
 FixGravityTree::~FixGravityTree()
 {
-  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, pkdcompat::ATOM_GROW);
   memory->destroy(potential_energy);
 }
 
@@ -245,15 +248,19 @@ void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
     send_offsets[p] = static_cast<int>(send.size());
     const double *target = &boxes[BOX * p];
     if (p == comm->me || target[6] == 0.0 || members.empty()) continue;
-    piece.cells.clear();
-    piece.particles.clear();
+    piece.clear();
     tree.export_for(Vec3::load(target), Vec3::load(target + 3), piece, target[7]);
-    send.push_back(static_cast<double>(piece.cells.size()));
+    // roots, nodes, particles: counts, then the root indices and the records as doubles
+    send.push_back(static_cast<double>(piece.roots.size()));
+    send.push_back(static_cast<double>(piece.nodes.size()));
     send.push_back(static_cast<double>(piece.particles.size()));
-    const auto *cells = reinterpret_cast<const double *>(piece.cells.data());
-    send.insert(send.end(), cells, cells + CELL_DOUBLES * piece.cells.size());
+    send.insert(send.end(), piece.roots.begin(), piece.roots.end());
+    const auto *nodes = reinterpret_cast<const double *>(piece.nodes.data());
+    send.insert(send.end(), nodes, nodes + NODE_DOUBLES * piece.nodes.size());
     const auto *particles = reinterpret_cast<const double *>(piece.particles.data());
     send.insert(send.end(), particles, particles + PARTICLE_DOUBLES * piece.particles.size());
+    if (send.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      error->one(FLERR, "Fix gravity/tree: locally essential trees too large to send");
     send_counts[p] = static_cast<int>(send.size()) - send_offsets[p];
   }
 
@@ -267,14 +274,20 @@ void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
   for (int p = 0; p < nprocs; p++) {
     if (recv_counts[p] == 0) continue;
     const double *in = &recv[recv_offsets[p]];
-    const auto ncells = static_cast<std::size_t>(in[0]);
-    const auto nparticles = static_cast<std::size_t>(in[1]);
-    in += 2;
+    const auto nroots = static_cast<std::size_t>(in[0]);
+    const auto nnodes = static_cast<std::size_t>(in[1]);
+    const auto nparticles = static_cast<std::size_t>(in[2]);
+    if (3 + nroots + NODE_DOUBLES * nnodes + PARTICLE_DOUBLES * nparticles !=
+        static_cast<std::size_t>(recv_counts[p]))
+      error->one(FLERR, "Fix gravity/tree: malformed locally essential tree from rank {}", p);
+    in += 3;
     GravityExport &from = received.emplace_back();
-    from.cells.resize(ncells);
+    from.roots.assign(in, in + nroots);
+    in += nroots;
+    from.nodes.resize(nnodes);
     from.particles.resize(nparticles);
-    std::memcpy(from.cells.data(), in, sizeof(GravityCellRecord) * ncells);
-    in += CELL_DOUBLES * ncells;
+    std::memcpy(from.nodes.data(), in, sizeof(GravityNodeRecord) * nnodes);
+    in += NODE_DOUBLES * nnodes;
     std::memcpy(from.particles.data(), in, sizeof(GravityParticleRecord) * nparticles);
   }
 }

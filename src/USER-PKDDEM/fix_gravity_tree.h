@@ -1,9 +1,11 @@
-/* pkddem: fix gravity/tree, pkdgrav-style self-gravity. The LAMMPS adapter around
-   core/gravity_tree.h: gathers the group's atoms, exchanges locally essential trees between
-   ranks, and adds the forces. */
+/* pkddem: fix gravity/tree, pkdgrav-style self-gravity. The LAMMPS and LIGGGHTS 3.8 adapter
+   around core/gravity_tree.h: gathers the group's atoms, exchanges locally essential trees
+   between ranks, and adds the forces (LIGGGHTS's differences: engine_compat.h and the
+   `#if PKDDEM_LIGGGHTS` block). */
 #ifndef LMP_FIX_GRAVITY_TREE_H
 #define LMP_FIX_GRAVITY_TREE_H
 
+#include "engine_compat.h"
 #include "fix.h"
 
 #include "core/gravity_tree.h"
@@ -16,6 +18,10 @@ class FixGravityTree : public Fix {
  public:
   FixGravityTree(class LAMMPS *, int, char **);
   ~FixGravityTree() override;
+  static Fix *creator(LAMMPS *lmp, int narg, char **arg)
+  {
+    return new FixGravityTree(lmp, narg, arg);
+  }
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -26,6 +32,10 @@ class FixGravityTree : public Fix {
   double compute_vector(int) override;
   double memory_usage() override;
   void grow_arrays(int) override;
+#if PKDDEM_LIGGGHTS
+  // no fmt-style error messages in LIGGGHTS 3.8's Error (FmtError, liggghts_compat.h)
+  FmtError error{Pointers::error};
+#endif
 
  private:
   pkddem::GravityOptions options;

@@ -282,8 +282,13 @@ int FixSsdemState::size_restart(int i)
   return 1 + 3 * NV + store.packed_size(i);
 }
 
+// Both engines write rank 0's answer into the restart file as the width of every atom's
+// record, for all ranks: the largest over the ranks (it is called on every rank).
 int FixSsdemState::maxsize_restart()
 {
   if (keeps_history() && pair->history_is_newer()) save_history();
-  return 1 + 3 * NV + store.max_packed_size(atom->nlocal);
+  const int mine = 1 + 3 * NV + store.max_packed_size(atom->nlocal);
+  int all = mine;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);
+  return all;
 }

@@ -1,5 +1,6 @@
 /* pkddem: fix wall/pkd. Geometry, motion and the contact law live in core/; this file maps
-   LAMMPS atoms, commands, migration and restart files onto them. */
+   LAMMPS (or LIGGGHTS 3.8: PKDDEM_LIGGGHTS, see engine_compat.h) atoms, commands, migration
+   and restart files onto them. */
 
 #include "fix_wall_pkd.h"
 
@@ -12,7 +13,6 @@
 #include "force.h"
 #include "memory.h"
 #include "update.h"
-#include "utils.h"
 
 #include <algorithm>
 #include <cstring>
@@ -55,20 +55,26 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   restart_peratom = 1;
   create_attribute = 1;
   history_size = static_cast<int>(walls.size()) * SsdemHistory::size;
-  maxexchange = history_size;
+  pkdcompat::set_maxexchange(this, comm, history_size);
+#if PKDDEM_LIGGGHTS
+  // LIGGGHTS resets every atom of a just-created fix with set_arrays at the next run's setup,
+  // after that setup's forces, and so would erase the histories read from a restart file: its
+  // atoms are initialised here instead (as fix PKDDEM/SSDEM/STATE's)
+  just_created = 0;
+#endif
   std::fill(totals_local, totals_local + 7, 0.0);
   std::fill(totals, totals + 7, 0.0);
 
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
+  atom->add_callback(pkdcompat::ATOM_GROW);
+  atom->add_callback(pkdcompat::ATOM_RESTART);
 }
 
 FixWallPkd::~FixWallPkd()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
+  atom->delete_callback(id, pkdcompat::ATOM_GROW);
+  atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   memory->destroy(history);
 }
 

@@ -1,8 +1,10 @@
-/* pkddem: fix wall/pkd, pkdgrav's walls with pair_style ssdem's contact law. The LAMMPS
-   adapter around core/wall_geometry.h, core/wall_spec.h and ssdem_wall_contact(). */
+/* pkddem: fix wall/pkd, pkdgrav's walls with pair_style ssdem's contact law. The LAMMPS and
+   LIGGGHTS 3.8 adapter around core/wall_geometry.h, core/wall_spec.h and ssdem_wall_contact()
+   (LIGGGHTS's differences: engine_compat.h and the `#if PKDDEM_LIGGGHTS` blocks). */
 #ifndef LMP_FIX_WALL_PKD_H
 #define LMP_FIX_WALL_PKD_H
 
+#include "engine_compat.h"
 #include "fix.h"
 
 #include "core/ssdem_contact.h"
@@ -18,6 +20,7 @@ class FixWallPkd : public Fix {
  public:
   FixWallPkd(class LAMMPS *, int, char **);
   ~FixWallPkd() override;
+  static Fix *creator(LAMMPS *lmp, int narg, char **arg) { return new FixWallPkd(lmp, narg, arg); }
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -39,6 +42,10 @@ class FixWallPkd : public Fix {
   void unpack_restart(int, int) override;
   int size_restart(int) override;
   int maxsize_restart() override;
+#if PKDDEM_LIGGGHTS
+  // no fmt-style error messages in LIGGGHTS 3.8's Error (FmtError, liggghts_compat.h)
+  FmtError error{Pointers::error};
+#endif
 
  private:
   std::vector<pkddem::WallSpec> walls;

@@ -19,6 +19,12 @@ spheres with random velocities and spins), so the configurations are identical t
    (ssdem's dashpot weighting of a contact's first step is not in stock): ssdem's forces and
    torques equal stock's to 1e-10 (both are k x + C u_n normal, C_t u_t tangential on an empty
    spring, with the lever arm to the contact point).
+6. fix wall/pkd (a plane, a turning cylinder) on the block, LAMMPS vs LIGGGHTS: forces, torques
+   and the walls' vectors at run 0 (1e-12) and over 600 steps (1e-8); in LIGGGHTS, 1 vs 2 ranks
+   and a restart round trip of the walls' histories.
+7. examples/hopper/in.hopper.liggghts, reduced (about 230 grains, 2 ranks): grains flow out and
+   out + in = total; again from the settled bed it wrote.
+8. fix gravity/tree, LAMMPS vs LIGGGHTS: forces and energy at run 0, and 300 steps with ssdem.
 
 The test skips (exit 0, with the reason printed) only where LIGGGHTS is not installed; where it is
 (CI: scripts/bootstrap.sh installs it), a missing launcher is a failure.
@@ -86,9 +92,10 @@ def run_lammps(deck, name, files=None):
 NX, NY, NZ, SPACING = 5, 5, 4, 0.98e-3
 
 
-def block_data(seed=4271, polydisperse=True, spins=True):
+def block_data(seed=4271, polydisperse=True, spins=True, margin=0.0, drift=(0.0, 0.0, 0.0)):
     """A data file (atom_style sphere) both engines read: SI units, mm spheres overlapping by up
-    to a few % of their radius."""
+    to a few % of their radius. margin: room around the block in the box (for fixed boundaries
+    and walls); drift: added to every velocity."""
     rng = random.Random(seed)
     lines = []
     vel = []
@@ -100,11 +107,13 @@ def block_data(seed=4271, polydisperse=True, spins=True):
                 d = 1.0e-3 * (rng.uniform(0.96, 1.04) if polydisperse else 1.0)
                 x = [(c + 0.5) * SPACING + rng.uniform(-0.02, 0.02) * SPACING for c in (i, j, l)]
                 lines.append(f"{k} 1 {d!r} {DENSITY!r} {x[0]!r} {x[1]!r} {x[2]!r}")
-                v = [rng.uniform(-0.5, 0.5) for _ in range(3)]
+                v = [rng.uniform(-0.5, 0.5) + u for u in drift]
                 w = [rng.uniform(-500.0, 500.0) if spins else 0.0 for _ in range(3)]
                 vel.append(f"{k} " + " ".join(repr(c) for c in v + w))
+    lo = -margin
     head = (f"pkddem block\n\n{k} atoms\n1 atom types\n\n"
-            f"0 {NX * SPACING!r} xlo xhi\n0 {NY * SPACING!r} ylo yhi\n0 {NZ * SPACING!r} zlo zhi\n")
+            f"{lo!r} {NX * SPACING + margin!r} xlo xhi\n{lo!r} {NY * SPACING + margin!r} ylo yhi\n"
+            f"{lo!r} {NZ * SPACING + margin!r} zlo zhi\n")
     return head + "\nAtoms\n\n" + "\n".join(lines) + "\n\nVelocities\n\n" + "\n".join(vel) + "\n"
 
 
@@ -118,10 +127,10 @@ def dump_line(fname, engine="liggghts"):
     return f'write_dump all custom {fname} {COLUMNS} modify format {line}"{fmt}"\n'
 
 
-def head(engine):
+def head(engine, boundary="p p p"):
     comm = "comm_modify vel yes" if engine == "lammps" else "communicate single vel yes"
-    return (f"units si\natom_style sphere\natom_modify map array\nboundary p p p\nnewton off\n"
-            f"{comm}\n")
+    return (f"units si\natom_style sphere\natom_modify map array\nboundary {boundary}\n"
+            f"newton off\n{comm}\n")
 
 
 def ssdem_lines(terms):
@@ -330,6 +339,304 @@ def test_stock_hooke_stiffness_agreement():
     return f"forces {ef:.1e} of |F|max, torques {et:.1e} of |T|max"
 
 
+# ---------------------------------------------------------------------------------------------
+# 6: fix wall/pkd, LAMMPS vs LIGGGHTS
+
+# The block in a closed box, resting on a plane just below its lowest layer (overlaps of up to
+# ~10% of a radius) and inside a cylinder about its vertical axis that its outer columns touch
+# (corner atoms overlap it by ~15%). The cylinder turns, so that the wall's velocity at the
+# contact and its spin enter.
+WALL_MARGIN = 1.5e-3
+CENTRE = 0.5 * NX * SPACING
+WALLS = {
+    "plane": "plane origin 0 0 2e-05 orient 0 0 1",
+    "cylinder": f"cylinder-infinite origin {CENTRE!r} {CENTRE!r} 0 orient 0 0 1 radius 3.2e-3 "
+                "ang-speed 300",
+}
+WALL_VECTOR = 7    # fx fy fz tx ty tz contacts
+
+
+WALL_EVERY = 50
+WALL_DRIFT = (0.0, 0.0, -0.5)    # the block is thrown at the plane: it stays on it for a while
+
+
+def wall_data():
+    return block_data(margin=WALL_MARGIN, drift=WALL_DRIFT)
+
+
+def wall_deck(engine, walls, terms, steps, data="data.wall"):
+    lines = "".join(f"fix w_{name} all wall/pkd {WALLS[name]}\n" for name in walls)
+    # the walls' global vectors, every WALL_EVERY steps (equal-style variables: LIGGGHTS 3.8
+    # has no immediate $(...) expressions)
+    prints = []
+    for name in walls:
+        for k in range(1, WALL_VECTOR + 1):
+            lines += f"variable {name}_{k} equal f_w_{name}[{k}]\n"
+            prints.append(f"${{{name}_{k}}}")
+    lines += (f'fix walls all print {WALL_EVERY} "{" ".join(prints)}" file walls.txt '
+              'screen no\n')
+    return (head(engine, "f f f") + f"read_data {data}\n" + ssdem_lines(terms) +
+            f"timestep {DT!r}\nneighbor {0.05e-3!r} bin\nneigh_modify delay 0 every 1 check yes\n"
+            "fix 1 all nve/sphere\n" + lines + "thermo 100\n" + f"run {steps}\n" +
+            f'print "WALLS {" ".join(prints)}"\n' + dump_line("atoms.dump", engine))
+
+
+def wall_vectors(workdir, log):
+    """the walls' vectors at the end of the run, and every WALL_EVERY steps of it"""
+    text = (workdir / log).read_text()
+    rows = [ln.split()[1:] for ln in text.splitlines() if ln.startswith("WALLS ")]
+    assert rows, f"no WALLS line in {workdir / log}"
+    series = [[float(v) for v in ln.split()] for ln in (workdir / "walls.txt").read_text()
+              .splitlines() if ln.strip() and not ln.startswith("#")]
+    return [float(v) for v in rows[-1]], series
+
+
+def run_wall_pair(name, walls, terms, steps, nprocs=1):
+    files = {"data.wall": wall_data()}
+    lam_dir = run_lammps(wall_deck("lammps", walls, terms, steps), f"wall_{name}", files)
+    lig_dir = run_liggghts(wall_deck("liggghts", walls, terms, steps), f"wall_{name}", nprocs,
+                           files)
+    return (read_dump(lam_dir / "atoms.dump"), wall_vectors(lam_dir, "log.lammps"),
+            read_dump(lig_dir / "atoms.dump"), wall_vectors(lig_dir, "log.liggghts"))
+
+
+def vector_rel_diff(a, b, scales=None):
+    """per wall: the force and torque parts relative to their largest component (or to
+    scales[wall][part]); the counts exactly. A wall without contacts gives 0 (checked by the
+    caller)."""
+    worst = 0.0
+    for w in range(0, len(a), WALL_VECTOR):
+        for p, part in enumerate((slice(w, w + 3), slice(w + 3, w + 6))):
+            scale = scales[w // WALL_VECTOR][p] if scales else max(abs(v) for v in a[part])
+            diff = max(abs(x - y) for x, y in zip(a[part], b[part]))
+            worst = max(worst, diff / scale if scale > 0 else diff)
+        assert a[w + 6] == b[w + 6], f"wall contacts {a[w + 6]} vs {b[w + 6]}"
+    return worst
+
+
+def series_rel_diff(a, b, nwalls):
+    """the walls' vectors over a run, each part relative to its largest over the run; every
+    wall must have touched the block at most of the samples. a: LAMMPS's, whose fix print
+    also writes at the run's setup (step 0); LIGGGHTS's starts at step WALL_EVERY."""
+    a = a[1:]
+    assert len(a) == len(b) and len(a) > 2, f"{len(a)} vs {len(b)} samples"
+    scales = [[max(max(abs(v) for v in row[w * WALL_VECTOR + 3 * p:w * WALL_VECTOR + 3 * p + 3])
+                   for row in a) for p in (0, 1)] for w in range(nwalls)]
+    for w in range(nwalls):
+        touched = sum(1 for row in a if row[w * WALL_VECTOR + 6] > 0)
+        assert touched > len(a) // 2, f"wall {w + 1} touched at {touched} of {len(a)} samples"
+    return max(vector_rel_diff(x, y, scales) for x, y in zip(a, b))
+
+
+def test_wall_run0_same_forces_as_lammps():
+    notes = []
+    for wall in WALLS:
+        for variant in ("elastic", "all"):
+            terms = VARIANTS[variant]
+            lam, (lam_vec, _), lig, (lig_vec, _) = run_wall_pair(f"run0_{wall}_{variant}",
+                                                                 [wall], terms, 0)
+            assert sorted(lam) == sorted(lig) and len(lam) == NX * NY * NZ
+            ef, _ = max_rel_diff(lam, lig, FORCE)
+            et, tscale = max_rel_diff(lam, lig, TORQUE)
+            ev = vector_rel_diff(lam_vec, lig_vec)
+            assert tscale > 0 or terms == ()
+            assert lam_vec[6] > 0, f"{wall}: no contacts at run 0"
+            for what, err in (("forces", ef), ("torques", et), ("wall vector", ev)):
+                if not err <= 1e-12:
+                    raise AssertionError(f"{wall} {variant}: run-0 {what} LAMMPS vs LIGGGHTS "
+                                         f"differ by {err:.3g}")
+            notes.append(f"{wall}/{variant} F {ef:.1e} T {et:.1e} "
+                         f"wall {ev:.1e} ({int(lam_vec[6])} contacts)")
+    return "; ".join(notes)
+
+
+WALL_STEPS = 600
+
+
+def test_wall_short_run_same_trajectory_as_lammps():
+    walls = list(WALLS)
+    lam, (_, lam_series), lig, (_, lig_series) = run_wall_pair("traj", walls, VARIANTS["all"],
+                                                               WALL_STEPS)
+    files = {"data.wall": wall_data()}
+    start = read_dump(run_lammps(wall_deck("lammps", walls, VARIANTS["all"], 0), "wall_traj0",
+                                 files) / "atoms.dump")
+    change = moved(start, lam)
+    assert change > 0.1, f"the run barely changed the state ({change:.3g}): not a test"
+    err, note = trajectory_error(lam, lig)
+    if not err <= 1e-8:
+        raise AssertionError(f"walls, LAMMPS vs LIGGGHTS after {WALL_STEPS} steps: {note}")
+    ev = series_rel_diff(lam_series, lig_series, len(walls))
+    if not ev <= 1e-8:
+        raise AssertionError(f"walls' vectors over {WALL_STEPS} steps differ by {ev:.3g}")
+    return (f"plane + turning cylinder, {WALL_STEPS} steps (velocities changed by {change:.2f}): "
+            f"{note}, wall vectors over the run {ev:.1e}")
+
+
+def test_wall_ranks_and_restart():
+    """LIGGGHTS on 2 ranks against 1 (wall histories migrate with their atoms), and a restart
+    round trip on 2 ranks: the walls' histories come back from the file to fixes of the same
+    IDs; to fixes of other IDs they do not, and the end state differs."""
+    walls = list(WALLS)
+    files = {"data.wall": wall_data()}
+    n1, n2 = 300, 300
+    deck = wall_deck("liggghts", walls, VARIANTS["all"], n1 + n2)
+    one = read_dump(run_liggghts(deck, "wall_np1", 1, files) / "atoms.dump")
+    two = read_dump(run_liggghts(deck, "wall_np2", 2, files) / "atoms.dump")
+    err_ranks, note_ranks = trajectory_error(one, two)
+    if not err_ranks <= 1e-8:
+        raise AssertionError(f"walls, LIGGGHTS 1 vs 2 ranks after {n1 + n2} steps: {note_ranks}")
+
+    first = wall_deck("liggghts", walls, VARIANTS["all"], n1).replace(
+        f"run {n1}\n", f"run {n1}\nwrite_restart state.restart\nrun {n2}\n")
+    a = read_dump(run_liggghts(first, "wall_restart_a", 2, files) / "atoms.dump")
+
+    def restarted(prefix):
+        fixes = "".join(f"fix {prefix}{name} all wall/pkd {WALLS[name]}\n" for name in walls)
+        return ("newton off\nread_restart ../wall_restart_a/state.restart\n"
+                "communicate single vel yes\n"
+                f"neighbor {0.05e-3!r} bin\nneigh_modify delay 0 every 1 check yes\n"
+                f"timestep {DT!r}\nfix 1 all nve/sphere\n" + fixes + f"run {n2}\n" +
+                dump_line("atoms.dump"))
+
+    b = read_dump(run_liggghts(restarted("w_"), "wall_restart_b", 2) / "atoms.dump")
+    err, note = trajectory_error(a, b)
+    if not err <= 1e-10:
+        raise AssertionError(f"walls: run on vs restarted run: {note}")
+    c = read_dump(run_liggghts(restarted("other_"), "wall_restart_c", 2) / "atoms.dump")
+    err_lost, _ = trajectory_error(a, c)
+    assert err_lost > 1e3 * max(err, 1e-15), \
+        f"a restart without the walls' histories ends {err_lost:.3g} from the run on: not a test"
+    return (f"1 vs 2 ranks: {note_ranks}; run on vs restarted (2 ranks): {note}; "
+            f"without the walls' histories {err_lost:.1e}")
+
+
+# ---------------------------------------------------------------------------------------------
+# 7: examples/hopper/in.hopper.liggghts, reduced
+
+HOPPER = pkdtest.ROOT / "examples" / "hopper" / "in.hopper.liggghts"
+# a hopper of radius 4 d and height 10 d (about 230 grains), settled for 0.4 s, discharging for
+# 0.3 s through a hole of 4 d
+HOPPER_VARS = {"Rd": 4, "Hd": 10, "D": 0.08, "tdrag": 0.3, "trest": 0.1, "tdis": 0.3}
+
+
+def run_hopper(name, nprocs, extra=None, files=()):
+    """runs the deck in WORK/name (emptied first, then given `files`, paths to copy in)"""
+    workdir = WORK / name
+    workdir.mkdir(parents=True, exist_ok=True)
+    for old in workdir.glob("*"):
+        if old.is_file():
+            old.unlink()
+    shutil.copy(HOPPER, workdir / "in.hopper.liggghts")
+    for f in files:
+        shutil.copy(f, workdir / Path(f).name)
+    args = []
+    for k, v in {**HOPPER_VARS, **(extra or {})}.items():
+        args += ["-var", k, str(v)]
+    cmd = [str(LAUNCHER), "-in", "in.hopper.liggghts", "-log", "log.liggghts"] + args
+    if nprocs > 1:
+        cmd = [str(OMPI_MPIRUN), "--allow-run-as-root", "--oversubscribe", "-np", str(nprocs)] + cmd
+    proc = subprocess.run(cmd, cwd=workdir, env=liggghts_env(), capture_output=True, text=True,
+                          errors="replace", timeout=600, stdin=subprocess.DEVNULL)
+    if proc.returncode != 0:
+        raise AssertionError(f"LIGGGHTS failed ({proc.returncode}) in {workdir}:\n"
+                             f"{(proc.stdout + proc.stderr)[-3000:]}")
+    log = (workdir / "log.liggghts").read_text()
+    flow_line = [ln for ln in log.splitlines() if ln.startswith("FLOW ")]
+    assert flow_line, f"no FLOW line in {workdir / 'log.liggghts'}"
+    words = flow_line[-1].split()[1:]
+    flow = {words[k]: float(words[k + 1]) for k in range(0, len(words), 2)}
+    deleted = sum(int(ln.split()[1]) for ln in log.splitlines() if ln.startswith("Deleted "))
+    rows = [[float(v) for v in ln.split()] for ln in
+            (workdir / f"flow.D{HOPPER_VARS['D']}.dat").read_text().splitlines()
+            if ln.strip() and not ln.startswith("#")]
+    return flow, deleted, rows, log
+
+
+def check_hopper(flow, deleted, rows):
+    n0, m0 = flow["N0"], flow["M0"]
+    m = m0 / n0
+    assert n0 > 150, f"only {n0:g} grains in the hopper"
+    # grains flowed out, steadily: n_out never decreases, and a good part of the bed left
+    nouts = [r[2] for r in rows]
+    assert all(b >= a for a, b in zip(nouts, nouts[1:])), "n_out decreased"
+    assert flow["nout"] >= 0.1 * n0, f"only {flow['nout']:g} of {n0:g} grains flowed out"
+    assert deleted > 0, "no grain reached the sink: the discharge was not followed far enough"
+    # mass is conserved: out + in = total, and every grain not in the box was deleted by the
+    # deck (none was lost through the box's faces)
+    assert flow["nout"] + flow["nin"] == n0
+    pkdtest.assert_close(flow["mout"] + flow["min"], m0, 1e-12, "mass out + in")
+    assert flow["atoms"] + deleted == n0, \
+        f"{flow['atoms']:g} grains left + {deleted} deleted != {n0:g}: grains were lost"
+    pkdtest.assert_close(flow["mall"] + deleted * m, m0, 1e-12, "mass in the box + deleted")
+    return (f"{n0:g} grains, {flow['nout']:g} out ({deleted} deleted below), "
+            f"out + in = total to {abs(flow['mout'] + flow['min'] - m0) / m0:.1e}")
+
+
+def test_hopper_example():
+    """the LIGGGHTS version of the hopper deck, reduced: fill, settle, open, discharge on 2 ranks;
+    then the discharge again from the settled bed it wrote (-var reuse 1)"""
+    flow, deleted, rows, log = run_hopper("hopper", 2)
+    note = check_hopper(flow, deleted, rows)
+    assert "ERROR" not in log
+    restarts = list((WORK / "hopper").glob("settled.*.liggghts.restart"))
+    assert len(restarts) == 1, f"settled beds written: {restarts}"
+    flow2, deleted2, rows2, _ = run_hopper("hopper_reuse", 2, {"reuse": 1}, restarts)
+    assert flow2["N0"] == flow["N0"], "the re-used bed has other grains"
+    note2 = check_hopper(flow2, deleted2, rows2)
+    return f"{note}; from the settled bed: {note2}"
+
+
+# ---------------------------------------------------------------------------------------------
+# 8: fix gravity/tree, LAMMPS vs LIGGGHTS
+
+# The block's spheres in an open box, self-gravitating: theta 0.7 with hexadecapoles and Plummer
+# softening by the radius (the tree's approximation is the same code in both engines: the same
+# atoms in the same order give the same tree). G is raised so that gravity competes with the
+# contacts in the trajectory.
+GRAVITY = "fix self all gravity/tree G {G!r} theta 0.7 order 4 softening plummer eps radius\n"
+G_STRONG = 2.0e3
+
+
+def gravity_deck(engine, steps, pair, G=G_STRONG):
+    # without a pair style LIGGGHTS has no neighbor cutoff to sort atoms by: no sorting
+    lines = (ssdem_lines(VARIANTS["all"]) if pair else "atom_modify sort 0 0.0\n") + \
+        GRAVITY.format(G=G)
+    return (head(engine, "f f f") + "read_data data.wall\n" + lines +
+            f"timestep {DT!r}\nneighbor {0.05e-3!r} bin\nneigh_modify delay 0 every 1 check yes\n"
+            "fix 1 all nve/sphere\nvariable pe equal f_self\nthermo 100\n"
+            f"run {steps}\nprint \"GRAVITY ${{pe}}\"\n" + dump_line("atoms.dump", engine))
+
+
+def gravity_energy(workdir, log):
+    rows = [ln.split()[1] for ln in (workdir / log).read_text().splitlines()
+            if ln.startswith("GRAVITY ")]
+    assert rows, f"no GRAVITY line in {workdir / log}"
+    return float(rows[-1])
+
+
+def run_gravity_pair(name, steps, pair):
+    files = {"data.wall": wall_data()}
+    lam = run_lammps(gravity_deck("lammps", steps, pair), f"gravity_{name}", files)
+    lig = run_liggghts(gravity_deck("liggghts", steps, pair), f"gravity_{name}", files=files)
+    return (read_dump(lam / "atoms.dump"), gravity_energy(lam, "log.lammps"),
+            read_dump(lig / "atoms.dump"), gravity_energy(lig, "log.liggghts"))
+
+
+def test_gravity_tree_same_as_lammps():
+    lam, e_lam, lig, e_lig = run_gravity_pair("run0", 0, pair=False)
+    ef, fscale = max_rel_diff(lam, lig, FORCE)
+    assert fscale > 0 and e_lam < 0
+    de = abs(e_lam - e_lig) / abs(e_lam)
+    if not (ef <= 1e-12 and de <= 1e-12):
+        raise AssertionError(f"gravity/tree at run 0: forces differ by {ef:.3g}, energy {de:.3g}")
+    steps = 300
+    lam_t, _, lig_t, _ = run_gravity_pair("traj", steps, pair=True)
+    err, note = trajectory_error(lam_t, lig_t)
+    if not err <= 1e-8:
+        raise AssertionError(f"gravity/tree + ssdem, LAMMPS vs LIGGGHTS after {steps} steps: {note}")
+    return f"run 0: forces {ef:.1e}, energy {de:.1e}; {steps} steps with ssdem: {note}"
+
+
 def main():
     if not LIGGGHTS_HEADERS.exists() or shutil.which("liggghts") is None:
         print("SKIP test_liggghts: LIGGGHTS 3.8 is not installed (Debian packages liggghts and "
@@ -342,7 +649,9 @@ def main():
         sys.exit(1)
     pkdtest.main([test_run0_same_forces_as_lammps, test_short_run_same_trajectory_as_lammps,
                   test_one_vs_two_ranks, test_restart_round_trip,
-                  test_stock_hooke_stiffness_agreement])
+                  test_stock_hooke_stiffness_agreement, test_wall_run0_same_forces_as_lammps,
+                  test_wall_short_run_same_trajectory_as_lammps, test_wall_ranks_and_restart,
+                  test_hopper_example, test_gravity_tree_same_as_lammps])
 
 
 if __name__ == "__main__":

@@ -297,17 +297,140 @@ TEST(GravityTree, LocallyEssentialTreeMatchesOneTree)
     const Field one = tree_field(opt, all);
     const Field exact = direct_field(opt, all);
     const double e_let = rms_error(merged, exact), e_one = rms_error(one, exact);
-    std::printf("theta %.1f: exported %zu+%zu cells, %zu+%zu particles; rms error LET %.3e, one "
-                "tree %.3e\n", theta, from_a.cells.size(), from_b.cells.size(),
+    std::printf("theta %.1f: exported %zu+%zu nodes, %zu+%zu particles; rms error LET %.3e, one "
+                "tree %.3e\n", theta, from_a.nodes.size(), from_b.nodes.size(),
                 from_a.particles.size(), from_b.particles.size(), e_let, e_one);
     if (theta == 0.0) {
       // every source travels as a particle: the exact sum again, to round-off
-      EXPECT_TRUE(from_a.cells.empty() && from_b.cells.empty());
+      EXPECT_EQ(from_a.particles.size(), part[0].m.size());
+      EXPECT_EQ(from_b.particles.size(), part[1].m.size());
       EXPECT_LT(max_error(merged, exact), 1e-12);
     } else {
       // two trees accept no worse cells than one tree does: within the one tree's error
       EXPECT_LT(e_let, 1.5 * e_one);
       EXPECT_LT(rms_error(merged, one), 2.0 * e_one);
+    }
+  }
+}
+
+// Two halves of a uniform ball (open) or of a uniform periodic box, split by a plane, so that
+// their boxes touch: each imports the other's locally essential tree for its whole box and
+// walks it per group. The interaction counts must stay close to one tree's (a flat export of
+// everything the interface opens gave ~10x the particle-particle terms), and the forces equal
+// one tree's within the tree error (to round-off at theta 0).
+TEST(GravityTree, LocallyEssentialTreeOfTouchingHalves)
+{
+  for (bool periodic : {false, true}) {
+    GravityOptions base;
+    base.periodic = periodic;
+    base.box_lo = {-1.0, -1.0, -1.0};
+    base.box_len = {2.0, 2.0, 2.0};
+    const int n = periodic ? 1500 : 6000;
+    std::mt19937_64 rng(periodic ? 77 : 31);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Set all, part[2];
+    std::vector<int> where[2];
+    while (all.size() < n) {
+      const Vec3 p{u(rng), u(rng), u(rng)};
+      if (!periodic && norm2(p) > 1.0) continue;
+      all.add(p, 1.0 / n);
+      const int side = p.x < 0.0 ? 0 : 1;
+      part[side].add(p, 1.0 / n);
+      where[side].push_back(all.size() - 1);
+    }
+    // the summed moments of the halves about the box centre (the Ewald term's input)
+    GravityCellRecord total{};
+    const Vec3 centre = base.box_lo + 0.5 * base.box_len;
+    centre.store(total.center);
+    Field exact(n);    // one tree at theta 0: the direct (periodic: tree images + Ewald) sum
+    for (double theta : {0.0, 0.5, 0.9}) {
+      GravityOptions opt = base;
+      opt.theta = theta;
+      GravityTree tree[2] = {GravityTree(opt), GravityTree(opt)};
+      Vec3 lo[2], hi[2];
+      for (int s = 0; s < 2; s++) {
+        tree[s].build(part[s].size(), part[s].x.data(), part[s].m.data(), nullptr);
+        lo[s] = hi[s] = Vec3::load(&part[s].x[0]);
+        for (int i = 0; i < part[s].size(); i++) {
+          const Vec3 p = Vec3::load(&part[s].x[3 * i]);
+          lo[s] = {std::min(lo[s].x, p.x), std::min(lo[s].y, p.y), std::min(lo[s].z, p.z)};
+          hi[s] = {std::max(hi[s].x, p.x), std::max(hi[s].y, p.y), std::max(hi[s].z, p.z)};
+        }
+      }
+      if (theta == 0.0 && periodic) {
+        for (int k = 0; k < 35; k++) total.moments[k] = 0.0;
+        for (int s = 0; s < 2; s++) {
+          const GravityCellRecord m = tree[s].total_moments(centre);
+          for (int k = 0; k < 35; k++) total.moments[k] += m.moments[k];
+        }
+      }
+      Field merged(n);
+      GravityStats let_stats;
+      size_t exported_particles = 0, exported_nodes = 0;
+      for (int s = 0; s < 2; s++) {
+        GravityExport from_other;
+        tree[1 - s].export_for(lo[s], hi[s], from_other);
+        exported_particles += from_other.particles.size();
+        exported_nodes += from_other.nodes.size();
+        EXPECT_EQ(from_other.roots.size(), periodic ? 27u : 1u);
+        Field f(part[s].size());
+        tree[s].evaluate({&from_other}, periodic ? &total : nullptr, f.acc.data(), f.pot.data(),
+                         &let_stats);
+        for (size_t k = 0; k < where[s].size(); k++) {
+          const int i = where[s][k];
+          for (int d = 0; d < 3; d++) merged.acc[3 * i + d] = f.acc[3 * k + d];
+          merged.pot[i] = f.pot[k];
+        }
+      }
+      GravityStats one_stats;
+      GravityTree whole(opt);
+      whole.build(n, all.x.data(), all.m.data(), nullptr);
+      Field one(n);
+      whole.evaluate({}, nullptr, one.acc.data(), one.pot.data(), &one_stats);
+      if (theta == 0.0) exact = one;
+      // differences relative to the rms force and potential (periodic ones are near zero for
+      // some atoms, so per-atom relative errors say little)
+      auto diff = [n](const Field &f, const Field &ref, double &pot) {
+        double da = 0.0, ra = 0.0, dp = 0.0, rp = 0.0;
+        for (int i = 0; i < n; i++) {
+          da += norm2(f.a(i) - ref.a(i));
+          ra += norm2(ref.a(i));
+          dp += (f.pot[i] - ref.pot[i]) * (f.pot[i] - ref.pot[i]);
+          rp += ref.pot[i] * ref.pot[i];
+        }
+        pot = std::sqrt(dp / rp);
+        return std::sqrt(da / ra);
+      };
+      double pot_one_let, pot_let, pot_one;
+      const double acc_one_let = diff(merged, one, pot_one_let);
+      const double acc_let = diff(merged, exact, pot_let), acc_one = diff(one, exact, pot_one);
+      std::printf("%s theta %.1f: pp/atom LET %.0f one tree %.0f, pc/atom LET %.0f one %.0f; "
+                  "exported %zu nodes %zu particles; rms error acc LET %.2e one %.2e, LET - "
+                  "one %.2e (pot %.2e)\n", periodic ? "periodic" : "open", theta,
+                  let_stats.pp / n, one_stats.pp / n, let_stats.pc / n, one_stats.pc / n,
+                  exported_nodes, exported_particles, acc_let, acc_one, acc_one_let, pot_one_let);
+      if (theta == 0.0) {
+        // every pair once, as particles: one tree's sum to round-off
+        EXPECT_EQ(let_stats.pp, one_stats.pp);
+        EXPECT_EQ(let_stats.pc, 0.0);
+        EXPECT_LT(acc_one_let, 1e-12);
+        // periodic: the potential is a small difference of the images' sum and the Ewald term
+        // (measured 1.6e-11, round-off of terms ~1e4 times larger)
+        EXPECT_LT(pot_one_let, periodic ? 1e-9 : 1e-12);
+        if (!periodic) {
+          double pot_err;
+          EXPECT_LT(max_error(merged, one, &pot_err), 1e-12);
+          EXPECT_LT(pot_err, 1e-12);
+        }
+      } else {
+        // close to one tree's interaction counts (a flat export gave ~10x the pp terms)
+        EXPECT_LT(let_stats.pp, 1.5 * one_stats.pp);
+        EXPECT_LT(let_stats.pc, 1.5 * one_stats.pc);
+        // within the tree error: the two trees' walks make the same opening tests as one's
+        EXPECT_LT(acc_let, 1.5 * acc_one);
+        EXPECT_LT(acc_one_let, 2.0 * acc_one);
+        EXPECT_LT(pot_let, 1.5 * pot_one);
+      }
     }
   }
 }

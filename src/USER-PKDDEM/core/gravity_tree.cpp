@@ -703,32 +703,101 @@ void GravityTree::walk(const double *lo, const double *hi, double target_eps_max
   }
 }
 
+// The imported trees of evaluate, flattened into one forest with the fields of its cells in
+// this tree's float units.
+struct GravityTree::Imported {
+  struct Node {
+    double cm[3];
+    double bmax, r_open2, eps_max;
+    int count, child, first;    // child, first: -1 for none
+  };
+  std::vector<Node> nodes;
+  std::vector<int> roots;
+  std::vector<float> field_f;    // 35 per node (zero for nodes never used as cells)
+  Sources particles;
+};
+
+void GravityTree::walk_imported(const Imported &in, const double *lo, const double *hi,
+                                double target_eps_max, Lists &lists) const
+{
+  if (in.roots.empty()) return;
+  const bool softened = opt_.softening != GravitySoftening::none;
+  const int small = small_cell_limit(opt_.order);
+  const Imported::Node *nodes = in.nodes.data();
+  const Sources &p = in.particles;
+  lists.stack.assign(in.roots.rbegin(), in.roots.rend());
+  while (!lists.stack.empty()) {
+    const int index = lists.stack.back();
+    lists.stack.pop_back();
+    const Imported::Node &nd = nodes[index];
+    // the local walk's test (walk), the image shift already in cm
+    double d2 = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double gap = std::max({lo[d] - nd.cm[d], 0.0, nd.cm[d] - hi[d]});
+      d2 += gap * gap;
+    }
+    bool accepted = d2 > nd.r_open2;
+    if (accepted && softened) {
+      const double reach = nd.bmax + nd.eps_max + target_eps_max;
+      accepted = !(d2 < reach * reach);
+    }
+    // a childless node without particles was accepted for the whole target box (it fails
+    // here by round-off at most, as the box and its groups' boxes are the same doubles)
+    const bool bare = nd.child < 0 && nd.first < 0;
+    if ((accepted && nd.count > small) || bare) {
+      lists.cells.add(nd.cm[0], nd.cm[1], nd.cm[2], &in.field_f[size_t(index) * kMultipoleSize]);
+    } else if (nd.first >= 0) {
+      for (int k = nd.first; k < nd.first + nd.count; k++)
+        lists.particles.add(p.x[k], p.y[k], p.z[k], p.m[k], p.eps[k]);
+    } else {
+      lists.stack.push_back(nd.child + 1);
+      lists.stack.push_back(nd.child);
+    }
+  }
+}
+
 void GravityTree::export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max,
                                  const Vec3 &shift, GravityExport &out) const
 {
   const double blo[3] = {lo.x, lo.y, lo.z}, bhi[3] = {hi.x, hi.y, hi.z};
-  std::vector<int> stack{0};
+  const int small = small_cell_limit(opt_.order);
+  struct Job {
+    int node;      // in this tree
+    size_t rec;    // in out.nodes
+  };
+  std::vector<Job> stack{{0, out.nodes.size()}};
+  out.roots.push_back(static_cast<int>(out.nodes.size()));
+  out.nodes.emplace_back();
   while (!stack.empty()) {
-    const int index = stack.back();
+    const Job job = stack.back();
     stack.pop_back();
-    const Node &nd = nodes_[index];
+    const Node &nd = nodes_[job.node];
+    GravityNodeRecord rec{};
+    rec.cell.center[0] = nd.cm[0] + shift.x;
+    rec.cell.center[1] = nd.cm[1] + shift.y;
+    rec.cell.center[2] = nd.cm[2] + shift.z;
+    rec.cell.radius = nd.bmax;
+    rec.eps_max = nd.eps_max;
+    rec.count = nd.count;
+    rec.child = rec.first = -1.0;
     bool as_particles = false;
+    if (nd.count > small)    // smaller ones only ever go on the p-list
+      std::memcpy(rec.cell.moments, &moments_[job.node * kMultipoleSize], sizeof rec.cell.moments);
     if (accepts(nd, shift, blo, bhi, target_eps_max, as_particles) && !as_particles) {
-      GravityCellRecord rec{};
-      rec.center[0] = nd.cm[0] + shift.x;
-      rec.center[1] = nd.cm[1] + shift.y;
-      rec.center[2] = nd.cm[2] + shift.z;
-      rec.radius = nd.bmax;
-      std::memcpy(rec.moments, &moments_[index * kMultipoleSize], sizeof rec.moments);
-      out.cells.push_back(rec);
-    } else if (nd.left < 0 || as_particles) {
+      // accepted by every point of the box: a childless cell
+    } else if (nd.left < 0 || nd.count <= small) {
+      rec.first = static_cast<double>(out.particles.size());
       for (int k = nd.first; k < nd.first + nd.count; k++)
         out.particles.push_back({{x_[k] + shift.x, y_[k] + shift.y, z_[k] + shift.z}, m_[k],
                                  eps_[k]});
     } else {
-      stack.push_back(nd.right);
-      stack.push_back(nd.left);
+      const size_t child = out.nodes.size();
+      rec.child = static_cast<double>(child);
+      out.nodes.resize(child + 2);
+      stack.push_back({nd.right, child + 1});
+      stack.push_back({nd.left, child});
     }
+    out.nodes[job.rec] = rec;
   }
 }
 
@@ -764,27 +833,52 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
                            GravityStats *stats) const
 {
   const double start = now();
-  // Imported sources: the same for every bucket.
-  Sources in_particles;
-  Cells in_cells;
-  std::vector<double> in_fields;
-  std::vector<float> in_fields_f;
+  // Imported trees: one forest, walked per group like this tree. Links are checked (children
+  // after their parent, particles in range); a node with a bad link is used as a cell.
+  Imported in;
   const FloatUnits units{float_sl_, float_sm_};
-  size_t n_in_cells = 0;
-  for (const GravityExport *e : imported)
-    if (e) n_in_cells += e->cells.size();
-  in_fields.resize(n_in_cells * kMultipoleSize);
-  in_fields_f.resize(n_in_cells * kMultipoleSize);
-  size_t c = 0;
-  for (const GravityExport *e : imported) {
-    if (!e) continue;
-    for (const auto &q : e->particles) in_particles.add(q.x[0], q.x[1], q.x[2], q.m, q.eps);
-    for (const auto &rec : e->cells) {
-      double *f = &in_fields[c * kMultipoleSize];
-      float *ff = &in_fields_f[c++ * kMultipoleSize];
-      multipole_field(rec.moments, opt_.order, f);
-      float_field(f, units, ff);
-      in_cells.add(rec.center[0], rec.center[1], rec.center[2], ff);
+  {
+    const int small = small_cell_limit(opt_.order);
+    size_t total = 0;
+    for (const GravityExport *e : imported)
+      if (e) total += e->nodes.size();
+    in.nodes.reserve(total);
+    in.field_f.assign(total * kMultipoleSize, 0.0f);
+    double field[kMultipoleSize];
+    for (const GravityExport *e : imported) {
+      if (!e) continue;
+      const long long base = static_cast<long long>(in.nodes.size());
+      const long long pbase = in.particles.size();
+      const long long nn = static_cast<long long>(e->nodes.size());
+      const long long np = static_cast<long long>(e->particles.size());
+      for (const auto &q : e->particles) in.particles.add(q.x[0], q.x[1], q.x[2], q.m, q.eps);
+      for (int r : e->roots)
+        if (r >= 0 && r < nn) in.roots.push_back(static_cast<int>(base + r));
+      for (long long i = 0; i < nn; i++) {
+        const GravityNodeRecord &rec = e->nodes[i];
+        Imported::Node nd{};
+        for (int d = 0; d < 3; d++) nd.cm[d] = rec.cell.center[d];
+        nd.bmax = rec.cell.radius;
+        nd.eps_max = rec.eps_max;
+        nd.count = static_cast<int>(rec.count);
+        if (opt_.theta > 0.0) {
+          const double r_open = 2.0 / std::sqrt(3.0) * nd.bmax / opt_.theta;    // as finish_node
+          nd.r_open2 = r_open * r_open;
+        } else {
+          nd.r_open2 = kInf;
+        }
+        const long long child = static_cast<long long>(rec.child);
+        const long long first = static_cast<long long>(rec.first);
+        nd.child = rec.child >= 0.0 && child > i && child + 1 < nn ? static_cast<int>(base + child) : -1;
+        nd.first = rec.first >= 0.0 && nd.count >= 0 && first + nd.count <= np
+            ? static_cast<int>(pbase + first)
+            : -1;
+        if (nd.first < 0 || nd.count > small) {    // may be used as a cell
+          multipole_field(rec.cell.moments, opt_.order, field);
+          float_field(field, units, &in.field_f[(base + i) * kMultipoleSize]);
+        }
+        in.nodes.push_back(nd);
+      }
     }
   }
 
@@ -810,14 +904,13 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
     lists.particles.clear();
     lists.cells.clear();
     walk(nd.lo, nd.hi, nd.eps_max, lists);
+    walk_imported(in, nd.lo, nd.hi, nd.eps_max, lists);
     run_pp(opt_.softening, t, lists.particles, float_sl_);
     const double centre[3] = {0.5 * (nd.lo[0] + nd.hi[0]), 0.5 * (nd.lo[1] + nd.hi[1]),
                               0.5 * (nd.lo[2] + nd.hi[2])};
     run_pc(opt_, t, ft, lists.cells, centre, units);
-    run_pp(opt_.softening, t, in_particles, float_sl_);
-    run_pc(opt_, t, ft, in_cells, centre, units);
-    pp += double(nd.count) * (lists.particles.size() + in_particles.size());
-    pc += double(nd.count) * (lists.cells.size() + in_cells.size());
+    pp += double(nd.count) * lists.particles.size();
+    pc += double(nd.count) * lists.cells.size();
     for (int i = 0; i < nd.count; i++) {
       const int k = nd.first + i;
       double self = 0.0;    // the kernels' r = 0 self pair of a softened particle

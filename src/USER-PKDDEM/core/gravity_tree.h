@@ -62,7 +62,7 @@ struct GravityStats {
   double build_seconds = 0, walk_seconds = 0;
 };
 
-// Trivially copyable records, sent between MPI ranks as raw doubles (39 and 5 doubles).
+// Trivially copyable records, sent between MPI ranks as raw doubles (39, 43 and 5 doubles).
 // moments: the raw moments about `center` in multipole.h's layout (mass, dipole, quadrupole,
 // octupole, hexadecapole; 35 doubles). For exported cells center is the cell's centre of mass
 // (dipole zero) and radius its B_max; for total_moments, center is the caller's and radius the
@@ -72,14 +72,37 @@ struct GravityCellRecord {
   double radius;
   double moments[35];
 };
+// One node of an exported (locally essential) tree: what the receiver's walk needs for the
+// same opening test as the local tree (centre of mass, B_max, largest softening, particle
+// count) and the links within the export. Indices are stored as doubles (exact below 2^53).
+struct GravityNodeRecord {
+  GravityCellRecord cell;    // centre of mass (image shift included), B_max, moments
+  double eps_max;            // largest softening of its particles
+  double count;              // particles it stands for
+  double child;              // index in nodes of its first child (the second is child + 1), or -1
+  double first;              // its `count` particles start here in particles, or -1
+};
 struct GravityParticleRecord {
   double x[3];
   double m;
   double eps;
 };
+// A pruned copy of a tree (a forest: one root per image shift), walkable by the receiver.
+// A node every point of the target box accepts is childless and has no particles (the
+// receiver's groups lie inside that box, so they accept it too); a node that must be opened
+// somewhere in the box has its two children; a leaf that must be opened, and any node of at
+// most a few particles (which the walk puts on the p-list whether accepted or opened), has
+// its particles instead. Children always come after their parent.
 struct GravityExport {
-  std::vector<GravityCellRecord> cells;
+  std::vector<int> roots;
+  std::vector<GravityNodeRecord> nodes;
   std::vector<GravityParticleRecord> particles;
+  void clear()
+  {
+    roots.clear();
+    nodes.clear();
+    particles.clear();
+  }
 };
 
 class GravityTree {
@@ -90,12 +113,13 @@ class GravityTree {
   // (then options.eps). The tree copies what it needs (in its own order); build again each step.
   void build(int n, const double *x, const double *m, const double *eps);
 
-  // Locally essential tree for a target region [lo, hi] (another rank's particles' bounding
-  // box): cells every target in the box would accept, and the particles of leaves it must
-  // open, by the same test as the walk. Periodic: the records of the 27 image shifts of this
-  // tree are appended already shifted (centres and positions moved by the image's offset), so
-  // the receiver adds them all without tests, whatever their count. Without a target eps the
-  // softening guard assumes the targets' eps are at most this tree's largest (or options.eps).
+  // Locally essential tree (Salmon & Warren) for a target region [lo, hi] (another rank's
+  // particles' bounding box), appended to out: this tree pruned where every target in the box
+  // accepts a cell, by the same test as the walk (see GravityExport). The receiver's evaluate
+  // walks it per group with the local walk's test, so it gets the lists one tree of all the
+  // particles would give. Periodic: one root per image shift ((2R+1)^3), the nodes and
+  // particles already shifted by the image's offset. Without a target eps the softening guard
+  // assumes the targets' eps are at most this tree's largest (or options.eps).
   void export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out) const;
   void export_for(const Vec3 &lo, const Vec3 &hi, GravityExport &out, double target_eps_max) const;
 
@@ -104,7 +128,8 @@ class GravityTree {
 
   // Adds accelerations into acc[3*i..] and potentials per unit mass into pot[i] (energy =
   // 1/2 sum m_i pot_i) of this tree's own particles (i as given to build) from this tree and the
-  // imported sources (already accepted by their exporters). Periodic: global_moments is the
+  // imported trees (export_for of the other ranks' trees for a box holding all of this tree's
+  // particles), each walked per group like this tree. Periodic: global_moments is the
   // whole system's total_moments about the box centre (on one rank, this tree's), and the
   // Ewald correction is added; otherwise it is ignored (may be nullptr). acc or pot may be
   // nullptr; stats (may be nullptr) is added to.
@@ -127,12 +152,15 @@ class GravityTree {
     int left, right;        // children; -1 for a leaf
   };
   struct Lists;
+  struct Imported;
 
   int build_node(int first, int count, int depth);
   void finish_node(int index);
   bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;
   void walk(const double *lo, const double *hi, double target_eps_max, Lists &lists) const;
+  void walk_imported(const Imported &in, const double *lo, const double *hi,
+                     double target_eps_max, Lists &lists) const;
   void export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max, const Vec3 &shift,
                       GravityExport &out) const;
   int shift_count() const
