@@ -279,6 +279,28 @@ def test_restart_round_trip():
     return "; ".join(notes)
 
 
+def test_restart_with_contacts_on_one_rank_only():
+    """Restart files give every atom's per-atom record the width rank 0 reports; the contact
+    history fix must report the largest over all ranks. Here the spheres of the low-x half are
+    deleted, so on 2 ranks (the box split in x) rank 0 holds no atoms at first and rank 1 all
+    the contacts: round trip (N, write_restart, read_restart, N) against 2N on 2 ranks."""
+    n = N_STEPS // 4
+    keys = ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
+    cut = "region lowx block INF $(xlo+0.5*lx) INF INF INF INF units box\n" \
+          "delete_atoms region lowx\n"
+    full = pkdtest.run(deck(body=cut + "run {n}\nrun {n}\n", n=n), "restart_uneven_full",
+                       nprocs=2)
+    first = pkdtest.run(deck(body=cut + "run {n}\nwrite_restart half.restart\n", n=n),
+                        "restart_uneven_a", nprocs=2)
+    copy_restart(first, "restart_uneven_b")
+    second = pkdtest.run(RESTART_READ.format(newton="on", comm="", n=n), "restart_uneven_b",
+                         nprocs=2)
+    d = max_diff(read_dump(full.workdir / "final.dump"),
+                 read_dump(second.workdir / "final.dump"), keys)
+    assert d <= POS_TOL, f"restart with contacts on rank 1 only differs by {d:.3g}"
+    return f"{d:.1e}"
+
+
 def test_restart_round_trip_frictionless():
     """Damped, frictionless (mus = 0: no contact history at all, so this isolates everything a
     restart must carry besides the history: positions, velocities, spins, coefficients, and
@@ -292,4 +314,5 @@ def test_restart_round_trip_frictionless():
 
 if __name__ == "__main__":
     pkdtest.main([test_rank_count_invariance, test_history_sensitivity, test_restart_round_trip,
-                  test_restart_round_trip_frictionless])
+                  test_restart_round_trip_frictionless,
+                  test_restart_with_contacts_on_one_rank_only])
