@@ -1,0 +1,153 @@
+"""examples/sampler (Hayabusa 2 sampler impacts, S14), reduced: a bed of about 1100 glass beads
+of 5 mm hit at 11 m/s by a free rigid cone, disk and sphere (fix rigid single, clumps of
+spheres), in 1 g and 1e-5 g, and the flight-like 300 m/s shot into a bed under a sampler horn.
+Checks mass conservation, the projectile-plus-grains momentum balance, the largest overlap, the
+timestep check, and the shape ordering within the seed-to-seed scatter measured in
+examples/sampler/README.md (under a minute serial on an idle core, 3-4 when the machine is
+shared)."""
+
+import functools
+import re
+import shutil
+from pathlib import Path
+
+import pkdtest
+
+SAMPLER = pkdtest.ROOT / "examples" / "sampler"
+WORK = pkdtest.WORK / "sampler"
+OVERLAP_LIMIT = 0.05      # the decks' overlap/warn, and the bound stated in the README
+# seed-to-seed scatter (standard deviation) of the ejected mass, 5 mm beds, 20 ms, measured over
+# three beds in examples/sampler/README.md; the ordering is tested to within 2 sigma of it
+SCATTER = 1.2e-3          # kg
+
+
+def deck(name, **variables):
+    """The example deck with its index variables set first (an index variable keeps its
+    first value)."""
+    head = "".join(f"variable {k} index {v}\n" for k, v in variables.items())
+    return head + (SAMPLER / name).read_text()
+
+
+def run(name, label, **variables):
+    WORK.mkdir(parents=True, exist_ok=True)
+    # the impact decks read the target's restart file from their folder
+    for f in WORK.glob("target.*.restart"):
+        dest = WORK / label / f.name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        if not dest.exists():
+            shutil.copy(f, dest)
+    return pkdtest.run(deck(name, **variables), f"sampler/{label}", nprocs=1, timeout=600)
+
+
+@functools.lru_cache(maxsize=None)
+def target(**variables):
+    r = run("in.target", "target_" + "_".join(f"{k}{v}" for k, v in sorted(variables.items())),
+            **variables)
+    for f in r.workdir.glob("target.*.restart"):
+        shutil.copy(f, WORK / f.name)
+    return r
+
+
+@functools.lru_cache(maxsize=None)
+def impact(shape, gscale=1.0):
+    target()
+    label = f"impact_{shape}_g{gscale}"
+    return run("in.impact", label, shape=shape, gscale=gscale, tend=0.02, tag=label)
+
+
+def max_overlap(path):
+    vals = [float(line.split()[1]) for line in Path(path).read_text().splitlines()
+            if line and not line.startswith("#")]
+    return max(vals)
+
+
+def warnings(r, word):
+    return [line for line in r.output.splitlines() if "WARNING" in line and word in line]
+
+
+def check_run(r, overlap_file):
+    """mass, momentum, overlap and timestep checks common to every scene."""
+    m0, mnow = r["mass_initial"], r["mass_now"]
+    assert abs(mnow - m0) < 1e-12 * m0, (m0, mnow)          # no grain lost or added
+    if "mass_left" in r.values:                               # ejected + remaining = initial
+        assert r["grains_now"] == r["grains_initial"]
+        assert abs(r["mass_left"] + r["mass_out"] - m0) < 1e-12 * m0
+        assert r["mass_ejected"] <= r["mass_out"] + 1e-12
+    # projectile + grains - initial = impulse of walls and gravity: the deck integrates the
+    # walls' force every step; what is left is round-off and the trapezoid error of that sum
+    assert abs(r["dP"]) < 0.01 * abs(r["P0proj"]), (r["dP"], r["P0proj"])
+    omax = max_overlap(overlap_file)
+    assert omax < OVERLAP_LIMIT, omax
+    assert not warnings(r, "overlap"), warnings(r, "overlap")
+    assert not warnings(r, "timestep"), warnings(r, "timestep")
+    return omax
+
+
+def target_bed_is_settled_and_level():
+    r = target()
+    # 1100 beads of 5 mm, packed between random loose and close packing (wall effects of a
+    # container 14 d across lower it), struck level with the rim, at rest, weighing m g
+    assert 900 < r["grains"] < 1400, r["grains"]
+    assert 0.45 < r["packing"] < 0.64, r["packing"]
+    assert r["ke"] < 1e-5 * r["mass"] * 9.81 * 0.035, r["ke"]
+    assert abs(-r["weight"] - r["mass"] * 9.81) < 0.05 * r["mass"] * 9.81, (r["weight"], r["mass"])
+    assert r["bedtop"] < 0.035 + 0.0026, r["bedtop"]
+    return f"{r['grains']:.0f} grains, packing {r['packing']:.3f}, weight {-r['weight']:.3f} N"
+
+
+def _impact_case(shape):
+    r = impact(shape)
+    omax = check_run(r, r.workdir / f"overlap.impact_{shape}_g1.0.dat")
+    # the projectile was slowed by the grains (to below a fifth of its speed in 20 ms)
+    assert abs(r["vproj"]) < 0.2 * 11, r["vproj"]
+    assert r["mass_ejected"] > 0, r["mass_ejected"]
+    return f"ejected {r['mass_ejected'] * 1000:.2f} g, max overlap {omax:.4f}, " \
+           f"momentum residual {abs(r['dP'] / r['P0proj']):.1e}"
+
+
+def cone60_impact_conserves_mass_and_momentum():
+    return _impact_case("cone60")
+
+
+def disk_impact_conserves_mass_and_momentum():
+    return _impact_case("disk")
+
+
+def sphere_impact_conserves_mass_and_momentum():
+    return _impact_case("sphere")
+
+
+def cone_ejects_no_less_than_disk_and_sphere():
+    ej = {s: impact(s)["mass_ejected"] for s in ("cone60", "disk", "sphere")}
+    for other in ("disk", "sphere"):
+        assert ej["cone60"] > ej[other] - 2 * SCATTER, (ej, SCATTER)
+    return ", ".join(f"{s} {m * 1000:.2f} g" for s, m in ej.items())
+
+
+def microgravity_ejects_more():
+    r1, r5 = impact("cone60"), impact("cone60", 1e-5)
+    check_run(r5, r5.workdir / "overlap.impact_cone60_g1e-05.dat")
+    assert r5["mass_ejected"] > r1["mass_ejected"] + 2 * SCATTER, \
+        (r5["mass_ejected"], r1["mass_ejected"])
+    return f"1e-5 g {r5['mass_ejected'] * 1000:.2f} g against 1 g {r1['mass_ejected'] * 1000:.2f} g"
+
+
+def horn_shot_at_300_m_per_s():
+    t = target(v=300, Rc=0.04, Hc=0.05)
+    assert t["ke"] < 1e-6, t["ke"]                       # the stiffened bed is at rest
+    r = run("in.horn", "horn", tend=0.0003, tag="horn")
+    omax = check_run(r, r.workdir / "overlap.horn.horn.dat")
+    # kn from the kinetic rule for 300 m/s and 3% of the radius; h = tau/30
+    assert abs(r["kn"] - 1.6362e-4 * (300 / (0.03 * 0.0025)) ** 2) < 1e-3 * r["kn"]
+    assert abs(r["dt"] - r["tau"] / 30) < 1e-9 * r["dt"]
+    assert r["mass_in_horn"] > 0, r["mass_in_horn"]
+    return f"{r['mass_in_horn'] * 1000:.2f} g in the horn after 0.3 ms, max overlap {omax:.4f}"
+
+
+if __name__ == "__main__":
+    if WORK.exists():
+        shutil.rmtree(WORK)
+    pkdtest.main([target_bed_is_settled_and_level, cone60_impact_conserves_mass_and_momentum,
+                  disk_impact_conserves_mass_and_momentum, sphere_impact_conserves_mass_and_momentum,
+                  cone_ejects_no_less_than_disk_and_sphere, microgravity_ejects_more,
+                  horn_shot_at_300_m_per_s])
