@@ -185,7 +185,7 @@ void FixWallPkd::contacts(bool advance)
 {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **f = atom->f, **torque = atom->torque;
-  const double *radius = atom->radius, *rmass = atom->rmass;
+  const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
   const int nlocal = atom->nlocal, ntypes1 = atom->ntypes + 1;
   const double dt = update->dt;
@@ -222,7 +222,7 @@ void FixWallPkd::contacts(bool advance)
       s.v_pred = pred ? Vec3::load(pred) : s.v;
       s.omega_pred = pred ? Vec3::load(pred + 3) : s.omega;
       s.radius = radius[i];
-      s.mass = rmass[i];
+      s.mass = pair->contact_mass_of(i);
 
       SsdemHistory h = SsdemHistory::unpack(slot);
       SsdemContact c;

@@ -37,7 +37,8 @@ static constexpr int NSINGLE = 12;
 /* ---------------------------------------------------------------------- */
 
 PairSSDEM::PairSSDEM(LAMMPS *lmp) :
-    Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_state(nullptr),
+    Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_rigid(nullptr),
+    contact_mass(nullptr), fix_state(nullptr),
     slots_built_at(-1), history_dirty(false), overlap_warnings(0),
     worst_warned_overlap(0.0)
 {
@@ -254,6 +255,14 @@ void PairSSDEM::init_style()
     fix_state->pair = this;
   }
 
+  fix_rigid = nullptr;
+#if !PKDDEM_LIGGGHTS    // (rigid-body masses: LAMMPS only, for now)
+  for (Fix *ifix : pkdcompat::fix_list(modify))
+    if (ifix->rigid_flag) fix_rigid = ifix;
+  if (fix_rigid) comm_forward = 1;
+#endif
+  contact_mass = atom->rmass;
+
   // Our own newton-off list: each rank computes every contact of its owned atoms, so the
   // contact history is complete on every owner and never needs reverse communication.
   pkdcompat::request_newton_off_size_list(neighbor, this, force);
@@ -289,9 +298,43 @@ template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
     s.omega_pred = s.omega;
   }
   s.radius = atom->radius[i];
-  s.mass = atom->rmass[i];
+  s.mass = contact_mass[i];
   return s;
 }
+
+// After each re-neighboring (atoms have moved between ranks and been sorted): the mass each
+// owned atom collides with, from its rigid body, sent to the ghosts.
+void PairSSDEM::update_rigid_masses()
+{
+  contact_mass = atom->rmass;
+#if !PKDDEM_LIGGGHTS
+  if (!fix_rigid) return;
+  const int nall = atom->nlocal + atom->nghost;
+  if (neighbor->ago == 0 || static_cast<int>(mass_rigid.size()) < nall) {
+    mass_rigid.resize(atom->nmax);
+    int dim = 0;
+    const auto *body = static_cast<const int *>(fix_rigid->extract("body", dim));
+    const auto *mass_body = static_cast<const double *>(fix_rigid->extract("masstotal", dim));
+    for (int i = 0; i < atom->nlocal; i++)
+      mass_rigid[i] = (body && mass_body && body[i] >= 0) ? mass_body[body[i]] : atom->rmass[i];
+    comm->forward_comm(this);
+  }
+  contact_mass = mass_rigid.data();
+#endif
+}
+
+#if !PKDDEM_LIGGGHTS
+int PairSSDEM::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = mass_rigid[list[k]];
+  return n;
+}
+
+void PairSSDEM::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) mass_rigid[first + k] = buf[k];
+}
+#endif
 
 const double *PairSSDEM::predicted_velocity(int i) const
 {
@@ -332,6 +375,7 @@ inline bigint PairSSDEM::list_generation() const { return neighbor->ncalls; }
 void PairSSDEM::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  update_rigid_masses();
   switch (terms.index()) {
 #define PKDDEM_CASE(I) \
   case I: eval<(I & 1) != 0, (I & 2) != 0, (I & 4) != 0, (I & 8) != 0>(eflag, vflag); break;

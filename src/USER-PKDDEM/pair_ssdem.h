@@ -46,6 +46,8 @@ class PairSSDEM : public Pair {
 #else
   void read_restart(FILE *) override;
   void read_restart_settings(FILE *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
 #endif
   double memory_usage() override;
 
@@ -69,6 +71,8 @@ class PairSSDEM : public Pair {
   double overlap_warn_fraction() const { return overlap_warn; }
   double overlap_error_fraction() const { return overlap_error; }
   const double *predicted_velocity(int i) const;
+  // the mass atom i collides with: its rigid body's, or its own
+  double contact_mass_of(int i) const { return contact_mass ? contact_mass[i] : atom->rmass[i]; }
   // the drift velocities of the last step's force evaluation, which a run's setup repeats
   const double *setup_drift_velocity(int i) const;
 
@@ -97,6 +101,13 @@ class PairSSDEM : public Pair {
   pkddem::SsdemMaterial &material_of(int i, int j) { return material[i * ntypes1 + j]; }
   const pkddem::SsdemParams &params_of(int i, int j) const { return params[i * ntypes1 + j]; }
   std::vector<double> maxrad;    // per type, for neighbor cutoffs
+
+  // Atoms of rigid bodies (fix rigid, fix rigid/small) collide with their body's mass, as in
+  // stock LAMMPS's granular styles: per owned and ghost atom, the body's mass or the atom's.
+  class Fix *fix_rigid;
+  std::vector<double> mass_rigid;
+  const double *contact_mass;    // mass_rigid, or atom->rmass without rigid bodies
+  void update_rigid_masses();
 
   // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
   FixSsdemState *fix_state;

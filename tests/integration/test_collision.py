@@ -171,6 +171,55 @@ def case_error_against_timestep():
     return "; ".join(notes)
 
 
+RIGID = """\
+units lj
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block -5 5 -3 3 -3 3
+create_box 1 box
+create_atoms 1 single -2.0 0 0
+create_atoms 1 single -1.0 0 0
+create_atoms 1 single 0.2 0 0
+set group all diameter 1.0
+set group all mass 1.0
+group body id 1 2
+group free id 3
+pair_style ssdem
+pair_coeff * * kn 1.0e4 en {en}
+neigh_modify exclude group body body
+fix rb body rigid single
+fix move free nve/sphere
+velocity body set 1.0 0 0
+velocity free set 0 0 0
+timestep {dt!r}
+variable vb equal vcm(body,x)
+variable vs equal vx[3]
+run {steps}
+print "PKD vb $(v_vb:%.17g)"
+print "PKD vs $(v_vs:%.17g)"
+"""
+
+
+def case_rigid_body_collides_with_its_mass():
+    """A rigid dumbbell (fix rigid: two spheres of mass 1, body mass 2) hits a free sphere of
+    mass 1 head on. The contact's reduced mass is the body's, 2/3 (as in stock LAMMPS's
+    granular styles), so the restitution is en to the second order of h (1e-4 at tau/100);
+    with the atom's own mass (1/2) the dashpot would be sqrt(3/4) too weak and e = 0.551
+    for en = 0.5: the 1% tolerance tells the two apart. Momentum is conserved to round-off."""
+    en, mu, kn = 0.5, 2.0 / 3.0, 1.0e4
+    tau = pkdtest.contact_time(kn, en, mu)
+    r = pkdtest.run(RIGID.format(en=en, dt=tau / 100, steps=int(0.5 / (tau / 100))),
+                    "collision_rigid")
+    vb, vs = r["vb"], r["vs"]
+    e = (vs - vb) / 1.0
+    pkdtest.assert_close(e, en, 0.01, "restitution of a rigid body's contact")
+    assert abs(2.0 * vb + vs - 2.0) < 1e-12, f"momentum {2 * vb + vs} vs 2"
+    return f"e = {e:.5f} for en = {en}"
+
+
 if __name__ == "__main__":
     pkdtest.main([case_en_050, case_en_080, case_en_095, case_unequal_spheres,
+                  case_rigid_body_collides_with_its_mass,
                   case_unequal_spheres_two_ranks, case_error_against_timestep])
