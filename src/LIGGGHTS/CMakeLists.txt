@@ -29,7 +29,9 @@ add_library(pkddem_core_liggghts STATIC
   ${PKDDEM_SRC}/USER-PKDDEM/core/wall_spec.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/core/multipole.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_tree.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp)
+  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/hard_sphere.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/core/hsdem_drift.cpp)
 target_include_directories(pkddem_core_liggghts PUBLIC ${PKDDEM_SRC}/USER-PKDDEM)
 target_compile_options(pkddem_core_liggghts PRIVATE -Wall -Wextra)
 # as in the top-level CMakeLists.txt: the tree walk's kernels vectorise only without errno and
@@ -46,7 +48,8 @@ add_executable(pkddem-liggghts
   ${PKDDEM_SRC}/USER-PKDDEM/pair_ssdem.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/fix_ssdem_state.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/fix_wall_pkd.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/fix_gravity_tree.cpp)
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_gravity_tree.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_hsdem.cpp)
 target_include_directories(pkddem-liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
 target_compile_definitions(pkddem-liggghts PRIVATE PKDDEM_LIGGGHTS=1

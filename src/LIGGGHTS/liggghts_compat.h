@@ -1,18 +1,21 @@
 /* pkddem: LIGGGHTS 3.8's side of src/USER-PKDDEM/engine_compat.h, which includes it when
    PKDDEM_LIGGGHTS=1. LIGGGHTS's API is LAMMPS's of about 2013; this header gives the shared
    adapters (src/USER-PKDDEM/pair_ssdem.*, fix_ssdem_state.*, fix_wall_pkd.*,
-   fix_gravity_tree.*) the modern names they use:
-   - utils::numeric / inumeric / logical / bounds / sfread / get_potential_file_path;
+   fix_gravity_tree.*, fix_hsdem.*) the modern names they use:
+   - utils::numeric / inumeric / logical / bounds / sfread / get_potential_file_path /
+     getsyserror;
    - FmtError: error->all(FLERR, "... {} ...", args...) with fmt-style "{}" and "{:.6g}" fields,
      for an adapter class that declares `FmtError error{Pointers::error};` (it hides the
      engine's plain Error pointer);
    - pkdcompat::, the engine calls engine_compat.h names for LAMMPS: fixes by ID, made from one
-     command line, the fix list, inserted radii, the neighbor request, fix communication.
+     command line, the fix list, inserted radii, the neighbor request, fix communication, the
+     removal of a local atom.
    Engine-free code stays in src/USER-PKDDEM/core; nothing of the physics is here. */
 #ifndef PKDDEM_LIGGGHTS_COMPAT_H
 #define PKDDEM_LIGGGHTS_COMPAT_H
 
 #include "atom.h"
+#include "atom_vec.h"
 #include "comm.h"
 #include "error.h"
 #include "fix.h"
@@ -211,6 +214,9 @@ inline std::string get_potential_file_path(const std::string &name)
   return "";
 }
 
+// the text of errno, as LAMMPS's utils::getsyserror
+inline std::string getsyserror() { return std::strerror(errno); }
+
 }    // namespace utils
 
 namespace pkdcompat {
@@ -288,6 +294,19 @@ inline void forward_comm(Comm *comm, Fix *fix, int size)
   fix->comm_forward = size;
   comm->forward_comm_fix(fix);
   fix->comm_forward = all;
+}
+
+// local atom i removed (fix hsdem's merged atoms): the last local atom moves into its place
+// through the atom style's copy, which also copies the arrays of every fix with a grow callback
+// (fix property/atom's included); the caller rebuilds the atom map unless its style is
+// ATOM_MAP_NONE (0)
+constexpr int ATOM_MAP_NONE = 0;
+inline void remove_local_atom(LAMMPS *lmp, int i)
+{
+  Atom *atom = lmp->atom;
+  const int last = atom->nlocal - 1;
+  if (i != last) atom->avec->copy(last, i, 1);
+  atom->nlocal--;
 }
 
 }    // namespace pkdcompat

@@ -4,6 +4,7 @@
    creators to those maps and runs the input script, as /usr/bin/liggghts does. */
 
 #include "fix_gravity_tree.h"
+#include "fix_hsdem.h"
 #include "fix_ssdem_state.h"
 #include "fix_wall_pkd.h"
 #include "pair_ssdem.h"
@@ -41,6 +42,7 @@ static void register_styles(LAMMPS *lmp)
   fixes[FixSsdemState::STYLE] = &FixSsdemState::creator;
   fixes["wall/pkd"] = &FixWallPkd::creator;
   fixes["gravity/tree"] = &FixGravityTree::creator;
+  fixes["hsdem"] = &FixHsdem::creator;
 }
 
 int main(int argc, char **argv)
@@ -51,7 +53,7 @@ int main(int argc, char **argv)
   int me = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) {
-    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree\n";
+    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree, fix hsdem\n";
     if (lmp->screen) std::fputs(line, lmp->screen);
     if (lmp->logfile) std::fputs(line, lmp->logfile);
   }

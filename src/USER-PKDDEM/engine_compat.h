@@ -1,5 +1,5 @@
-/* pkddem: the engine API that pair_ssdem, fix_ssdem_state, fix_wall_pkd and fix_gravity_tree
-   use where LAMMPS 22Jul2025 and LIGGGHTS 3.8 differ, under one set of names
+/* pkddem: the engine API that pair_ssdem, fix_ssdem_state, fix_wall_pkd, fix_gravity_tree and
+   fix_hsdem use where LAMMPS 22Jul2025 and LIGGGHTS 3.8 differ, under one set of names
    (LAMMPS_NS::pkdcompat). For LAMMPS each is the member call it names; a build with
    PKDDEM_LIGGGHTS=1 (src/LIGGGHTS/CMakeLists.txt) takes them, and the modern conveniences
    LIGGGHTS lacks (utils::, fmt-style errors), from src/LIGGGHTS/liggghts_compat.h. What no
@@ -25,6 +25,7 @@
 #include "pair.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -77,6 +78,49 @@ constexpr int ATOM_GROW = Atom::GROW;
 constexpr int ATOM_RESTART = Atom::RESTART;
 inline void set_maxexchange(Fix *fix, Comm *, int size) { fix->maxexchange = size; }
 inline void forward_comm(Comm *comm, Fix *fix, int size) { comm->forward_comm(fix, size); }
+
+// local atom i removed (fix hsdem's merged atoms): the last local atom moves into its place,
+// every per-atom array the atom style registers, the custom ones of fix property/atom, and
+// those of fixes; the caller rebuilds the atom map unless its style is ATOM_MAP_NONE
+constexpr int ATOM_MAP_NONE = Atom::MAP_NONE;
+namespace detail {
+template <typename T> void move_row(const Atom::PerAtom &field, int from, int to)
+{
+  if (field.cols == 0) {
+    T *a = *static_cast<T **>(field.address);
+    if (a) a[to] = a[from];
+  } else {
+    T **a = *static_cast<T ***>(field.address);
+    if (a) std::copy(a[from], a[from] + field.cols, a[to]);
+  }
+}
+}    // namespace detail
+inline void remove_local_atom(LAMMPS *lmp, int i)
+{
+  Atom *atom = lmp->atom;
+  const int last = atom->nlocal - 1;
+  if (i != last) {
+    for (const auto &field : atom->peratom) {
+      if (field.cols < 0) continue;    // variable length (topology): not in sphere styles
+      if (field.datatype == Atom::DOUBLE) detail::move_row<double>(field, last, i);
+      else if (field.datatype == Atom::INT) detail::move_row<int>(field, last, i);
+      else if (field.datatype == Atom::BIGINT) detail::move_row<bigint>(field, last, i);
+    }
+    for (int k = 0; k < atom->nivector; k++)
+      if (atom->ivector[k]) atom->ivector[k][i] = atom->ivector[k][last];
+    for (int k = 0; k < atom->ndvector; k++)
+      if (atom->dvector[k]) atom->dvector[k][i] = atom->dvector[k][last];
+    for (int k = 0; k < atom->niarray; k++)
+      if (atom->iarray[k])
+        std::copy(atom->iarray[k][last], atom->iarray[k][last] + atom->icols[k], atom->iarray[k][i]);
+    for (int k = 0; k < atom->ndarray; k++)
+      if (atom->darray[k])
+        std::copy(atom->darray[k][last], atom->darray[k][last] + atom->dcols[k], atom->darray[k][i]);
+    for (int k = 0; k < atom->nextra_grow; k++)
+      lmp->modify->fix[atom->extra_grow[k]]->copy_arrays(last, i, 1);
+  }
+  atom->nlocal--;
+}
 
 // error->one, whose message LAMMPS prints only on a rank with a screen (rank 0): a rank without
 // one writes it to stderr first, so that it is not lost when the job aborts.

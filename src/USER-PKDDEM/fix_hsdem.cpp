@@ -1,5 +1,6 @@
 /* pkddem: fix hsdem. Prediction, resolution and the event queue live in core/; this file
-   maps LAMMPS atoms, ranks and commands onto them. The rank protocol is described in
+   maps LAMMPS (or LIGGGHTS 3.8: PKDDEM_LIGGGHTS, see engine_compat.h) atoms, ranks and
+   commands onto them. The rank protocol is described in
    docs/fix_hsdem.md and core/hsdem_drift.h. */
 
 #include "fix_hsdem.h"
@@ -18,7 +19,6 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
-#include "utils.h"
 
 #include <mpi.h>
 
@@ -74,9 +74,10 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
     if (key == "walls") {
       // walls ID [ID ...]: fix wall/pkd IDs, up to the next keyword
       int last = iarg + 1;
-      while (last < narg && modify->get_fix_by_id(arg[last])) {
-        auto *wall = dynamic_cast<FixWallPkd *>(modify->get_fix_by_id(arg[last]));
-        if (!wall || strcmp(modify->get_fix_by_id(arg[last])->style, "wall/pkd") != 0)
+      while (last < narg && pkdcompat::get_fix_by_id(modify, arg[last])) {
+        Fix *named = pkdcompat::get_fix_by_id(modify, arg[last]);
+        auto *wall = dynamic_cast<FixWallPkd *>(named);
+        if (!wall || strcmp(named->style, "wall/pkd") != 0)
           error->all(FLERR, "Fix hsdem: walls: fix {} is not a fix wall/pkd", arg[last]);
         wall_fix_ids.emplace_back(arg[last]);
         wall->make_hard();
@@ -84,7 +85,8 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
       }
       if (last == iarg + 1)
         error->all(FLERR, "Fix hsdem: walls needs the IDs of fix wall/pkd commands defined "
-                   "before fix hsdem{}", iarg + 1 < narg ? fmt::format(" (no fix {})", arg[iarg + 1]) : "");
+                   "before fix hsdem{}",
+                   iarg + 1 < narg ? std::string(" (no fix ") + arg[iarg + 1] + ")" : std::string());
       iarg = last - 2;
       continue;
     }
@@ -163,12 +165,12 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
   MPI_Op_create(&earliest_key, 1, &earliest_op);
 
   grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
+  atom->add_callback(pkdcompat::ATOM_GROW);
 }
 
 FixHsdem::~FixHsdem()
 {
-  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, pkdcompat::ATOM_GROW);
   memory->destroy(x_at_neighboring);
   memory->destroy(dead);
   MPI_Op_free(&earliest_op);
@@ -188,7 +190,7 @@ void FixHsdem::init()
   if (!(neighbor->skin > 0.0)) error->all(FLERR, "Fix hsdem needs a neighbor skin > 0");
   wall_fixes.clear();
   for (const auto &wall_id : wall_fix_ids) {
-    auto *wall = dynamic_cast<FixWallPkd *>(modify->get_fix_by_id(wall_id));
+    auto *wall = dynamic_cast<FixWallPkd *>(pkdcompat::get_fix_by_id(modify, wall_id));
     if (!wall) error->all(FLERR, "Fix hsdem: wall fix {} no longer exists", wall_id);
     wall_fixes.push_back(wall);
   }
@@ -246,7 +248,7 @@ void FixHsdem::kick()
 void FixHsdem::initial_integrate(int)
 {
   kick();
-  comm->forward_comm(this);    // ghosts carry the kicked velocities and spins
+  pkdcompat::forward_comm(comm, this, comm_forward);    // ghosts: the kicked v and omega
   drift(update->dt);
 }
 
@@ -279,22 +281,6 @@ void FixHsdem::unpack_forward_comm(int n, int first, double *buf)
 
 // Whether a local atom may have a ghost copy on some rank (or a periodic image here): within
 // the ghost cutoff, plus what it moved since the ghosts were made, of a face that borders one.
-namespace {
-
-// One per-atom vector or array of the atom style: row `from` copied to row `to`.
-template <typename T> void move_row(const Atom::PerAtom &field, int from, int to)
-{
-  if (field.cols == 0) {
-    T *a = *static_cast<T **>(field.address);
-    if (a) a[to] = a[from];
-  } else {
-    T **a = *static_cast<T ***>(field.address);
-    if (a) std::copy(a[from], a[from] + field.cols, a[to]);
-  }
-}
-
-}    // namespace
-
 bool FixHsdem::shared_local(int i, double margin) const
 {
   const double *x = atom->x[i];
@@ -623,7 +609,7 @@ void FixHsdem::pre_exchange()
     // backwards, so the atom moved into a freed place has been looked at already
     for (int i = atom->nlocal - 1; i >= 0; i--)
       if (dead[i]) {
-        remove_local_atom(i);
+        pkdcompat::remove_local_atom(lmp, i);
         removed_local++;
       }
     for (int i = 0; i < atom->nlocal; i++) dead[i] = 0;
@@ -633,39 +619,11 @@ void FixHsdem::pre_exchange()
   MPI_Allreduce(&removed_here, &removed, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (removed == 0) return;
   atom->natoms -= removed;
-  if (atom->map_style != Atom::MAP_NONE) {
+  if (atom->map_style != pkdcompat::ATOM_MAP_NONE) {
     atom->nghost = 0;
     atom->map_init();
     atom->map_set();
   }
-}
-
-// Removes local atom i by moving the last local atom into its place: every per-atom array the
-// atom style registers, the custom ones of fix property/atom, and those of fixes.
-void FixHsdem::remove_local_atom(int i)
-{
-  const int last = atom->nlocal - 1;
-  if (i != last) {
-    for (const auto &field : atom->peratom) {
-      if (field.cols < 0) continue;    // variable length (topology): not in sphere styles
-      if (field.datatype == Atom::DOUBLE) move_row<double>(field, last, i);
-      else if (field.datatype == Atom::INT) move_row<int>(field, last, i);
-      else if (field.datatype == Atom::BIGINT) move_row<bigint>(field, last, i);
-    }
-    for (int k = 0; k < atom->nivector; k++)
-      if (atom->ivector[k]) atom->ivector[k][i] = atom->ivector[k][last];
-    for (int k = 0; k < atom->ndvector; k++)
-      if (atom->dvector[k]) atom->dvector[k][i] = atom->dvector[k][last];
-    for (int k = 0; k < atom->niarray; k++)
-      if (atom->iarray[k])
-        std::copy(atom->iarray[k][last], atom->iarray[k][last] + atom->icols[k], atom->iarray[k][i]);
-    for (int k = 0; k < atom->ndarray; k++)
-      if (atom->darray[k])
-        std::copy(atom->darray[k][last], atom->darray[k][last] + atom->dcols[k], atom->darray[k][i]);
-    for (int k = 0; k < atom->nextra_grow; k++)
-      modify->fix[atom->extra_grow[k]]->copy_arrays(last, i, 1);
-  }
-  atom->nlocal--;
 }
 
 // 1 collisions, 2 wall collisions, 3 merges, 4 overlaps found, 5 collapse events: totals since

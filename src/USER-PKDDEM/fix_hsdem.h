@@ -1,10 +1,12 @@
-/* pkddem: fix hsdem, hard-sphere event collisions in the leapfrog drift. The LAMMPS adapter
-   around core/hard_sphere.h and core/hsdem_drift.h: kicks, gathers local and ghost spheres,
-   runs the event-driven drift with the ranks kept in step (see docs/fix_hsdem.md), and writes
-   the result back. */
+/* pkddem: fix hsdem, hard-sphere event collisions in the leapfrog drift. The LAMMPS and
+   LIGGGHTS 3.8 adapter around core/hard_sphere.h and core/hsdem_drift.h: kicks, gathers local
+   and ghost spheres, runs the event-driven drift with the ranks kept in step (see
+   docs/fix_hsdem.md), and writes the result back (LIGGGHTS's differences: engine_compat.h and
+   the `#if PKDDEM_LIGGGHTS` block). */
 #ifndef LMP_FIX_HSDEM_H
 #define LMP_FIX_HSDEM_H
 
+#include "engine_compat.h"
 #include "fix.h"
 
 #include "core/hsdem_drift.h"
@@ -21,6 +23,7 @@ class FixHsdem : public Fix {
  public:
   FixHsdem(class LAMMPS *, int, char **);
   ~FixHsdem() override;
+  static Fix *creator(LAMMPS *lmp, int narg, char **arg) { return new FixHsdem(lmp, narg, arg); }
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -30,8 +33,22 @@ class FixHsdem : public Fix {
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
+#if PKDDEM_LIGGGHTS
+  // LIGGGHTS's fix communication has older names, and pack_comm returns the values per atom;
+  // no fmt-style error messages in LIGGGHTS 3.8's Error (FmtError, liggghts_compat.h)
+  int pack_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override
+  {
+    pack_forward_comm(n, list, buf, pbc_flag, pbc);
+    return comm_forward;
+  }
+  void unpack_comm(int n, int first, double *buf) override { unpack_forward_comm(n, first, buf); }
+  int pack_forward_comm(int, int *, double *, int, int *);
+  void unpack_forward_comm(int, int, double *);
+  FmtError error{Pointers::error};
+#else
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+#endif
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
   double memory_usage() override;
@@ -70,7 +87,6 @@ class FixHsdem : public Fix {
                   std::vector<double> &out);
   void apply_event(pkddem::HsdemDrift &engine, const std::vector<double> &message);
   int nearest_copy(const pkddem::HsdemDrift &engine, tagint tag, const pkddem::Vec3 &x) const;
-  void remove_local_atom(int i);
   void write_log(const pkddem::HsdemDrift &engine, double t_start);
   FILE *event_log;    // rank 0's per-event log (keyword log), or null
 };
