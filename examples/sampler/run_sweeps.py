@@ -127,6 +127,7 @@ def rel_change(a, b):
 
 
 def main():
+    global EN_ALT
     ap = argparse.ArgumentParser()
     ap.add_argument("--workdir", type=Path, default=HERE)
     ap.add_argument("--no-run", action="store_true")
@@ -135,7 +136,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--tend", type=float, default=0.02)
     ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    ap.add_argument("--en", nargs=2, type=float, default=None, metavar=("BASE", "ALT"),
+                    help=f"the en pair of the en sweep (default {BASE['en']} {EN_ALT})")
     args = ap.parse_args()
+    if args.en:
+        BASE["en"], EN_ALT = args.en
     work = args.workdir.resolve()
     work.mkdir(parents=True, exist_ok=True)
     extra = {k: v for k, v in args.var}
