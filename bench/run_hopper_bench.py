@@ -25,6 +25,7 @@ import resource
 import shlex
 import subprocess
 import sys
+from pathlib import Path
 import time
 
 import numpy as np
@@ -33,6 +34,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "examples", "hopper"))
 import run_beverloo as rb  # noqa: E402  (steady_rate, beverloo, S12's fit, d and rho)
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from benchlib import cpu_name  # noqa: E402
 
 LMP = os.path.join(ROOT, "bin", "lmp")
 MPIRUN = os.path.join(ROOT, ".venv", "bin", "mpirun")
@@ -195,14 +199,6 @@ def analyse(engine, D, args):
     return res
 
 
-def cpu_model():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "unknown"
 
 
 def fmt(v, p=3):
@@ -224,7 +220,7 @@ def report(results, args, command, total):
     L.append(f"* Command: `{command}`")
     L.append(f"* Date: {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}; total wall time "
              f"{total:.0f} s")
-    L.append(f"* Machine: {os.cpu_count()} cores (nproc), CPU \"{cpu_model()}\"; "
+    L.append(f"* Machine: {os.cpu_count()} cores (nproc), CPU \"{cpu_name()}\"; "
              f"LAMMPS {results[0]['lammps']}; {args.np} MPI ranks")
     others = [r["others"] for r in results]
     cpus = [r["dis_cpu"] for r in results if r["dis_cpu"]]

@@ -22,12 +22,14 @@ Usage: .venv/bin/python bench/run_ssdem_bench.py [--np 2] [--steps 1000] [--repe
 import argparse
 import math
 import os
-import platform
 import re
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from benchlib import cpu_name  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"
@@ -218,14 +220,6 @@ def plot(collisions, path):
 
 # ---------------------------------------------------------------------------------------------
 
-def cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def lammps_version():

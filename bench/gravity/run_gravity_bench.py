@@ -25,9 +25,9 @@ import ctypes
 import datetime
 import math
 import os
-import platform
 import subprocess
 import sys
+from pathlib import Path
 import tempfile
 import time
 
@@ -36,6 +36,9 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA
     os.environ[var] = "1"
 
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchlib import cpu_name  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TARGETS_RMS_REBOUND = 1e-3    # issue targets: at rms 1e-3, >= 20x REBOUND's speed
@@ -192,15 +195,6 @@ def time_at(rows, target, key="time"):
     return None, f"no point reaches {target:g} (best {front[-1][1]:.2e})"
 
 
-def cpu_name():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor()
 
 
 def main():

@@ -20,7 +20,6 @@ import argparse
 import datetime
 import math
 import os
-import platform
 import re
 import subprocess
 import sys
@@ -28,6 +27,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchlib import cpu_name  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 DECKS = ROOT / "bench" / "hsdem"
@@ -355,11 +357,6 @@ def part_b(report, make_plot=True):
     return runs
 
 
-def cpu_model():
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor()
 
 
 def main():
@@ -385,7 +382,7 @@ def main():
             (" --skip-a" if args.skip_a else "") + (" --skip-b" if args.skip_b else ""), "```",
             "",
             f"* date: {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}",
-            f"* CPU: {cpu_model()}, {os.cpu_count()} cores; every run on 1 core (1 MPI rank, "
+            f"* CPU: {cpu_name()}, {os.cpu_count()} cores; every run on 1 core (1 MPI rank, "
             "OMP_NUM_THREADS=1)",
             f"* load average at start / end: {load0[0]:.2f} / {load1[0]:.2f}"
             + (" — **the machine was shared with other jobs** (2 cores, load > 2): "

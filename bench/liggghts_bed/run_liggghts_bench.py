@@ -53,6 +53,9 @@ sys.path.insert(0, str(ROOT / "tests" / "integration"))
 import pkdtest  # noqa: E402
 import test_liggghts as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchlib import cpu_name  # noqa: E402
+
 RESULTS = ROOT / "bench" / "results"
 BED_DECK = ROOT / "bench" / "ssdem_bed" / "in.bed"
 BED_DATA = RESULTS / "ssdem_bed.data"
@@ -300,14 +303,6 @@ def settle_if_missing():
     return True
 
 
-def cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "unknown CPU"
 
 
 def loadavg():
