@@ -60,6 +60,22 @@ struct Sources {
     m.push_back(ms);
     eps.push_back(es);
   }
+  // count consecutive particles, positions moved by (dx, dy, dz)
+  void add_range(int count, const double *xs, const double *ys, const double *zs,
+                 const double *ms, const double *es, double dx, double dy, double dz)
+  {
+    const size_t at = x.size();
+    for (auto *v : {&x, &y, &z, &m, &eps}) v->resize(at + count);
+    double *__restrict ox = x.data() + at, *__restrict oy = y.data() + at,
+                       *__restrict oz = z.data() + at;
+    for (int k = 0; k < count; k++) {
+      ox[k] = xs[k] + dx;
+      oy[k] = ys[k] + dy;
+      oz[k] = zs[k] + dz;
+    }
+    std::memcpy(m.data() + at, ms, sizeof(double) * count);
+    std::memcpy(eps.data() + at, es, sizeof(double) * count);
+  }
   int size() const { return static_cast<int>(x.size()); }
 };
 
@@ -213,7 +229,7 @@ PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const d
 // in fixed blocks of kLanes, so one cell's coefficients (and the constant multiples of them
 // that the gradients need) are loaded once per group and the target loop vectorises without
 // a remainder.
-constexpr int kLanes = 8;
+constexpr int kLanes = 16;
 // Cells summed in single precision before the partial sums go to the double accumulators.
 constexpr int kFloatChunk = 16;
 
@@ -494,24 +510,34 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
     int node, first, count;
   };
   std::vector<Pending> todo;
-  auto make_node = [&](int first, int count) {
+  struct Bounds {
+    double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+    void add(const double *x)
+    {
+      for (int d = 0; d < 3; d++) {
+        lo[d] = std::min(lo[d], x[d]);
+        hi[d] = std::max(hi[d], x[d]);
+      }
+    }
+  };
+  auto bounds_of = [&](int first, int count) {
+    Bounds b;
+    for (int k = first; k < first + count; k++) b.add(p[k].x);
+    return b;
+  };
+  auto make_node = [&](int first, int count, const Bounds &b) {
     Node nd{};
     for (int d = 0; d < 3; d++) {
-      nd.lo[d] = kInf;
-      nd.hi[d] = -kInf;
+      nd.lo[d] = b.lo[d];
+      nd.hi[d] = b.hi[d];
     }
-    for (int k = first; k < first + count; k++)
-      for (int d = 0; d < 3; d++) {
-        nd.lo[d] = std::min(nd.lo[d], p[k].x[d]);
-        nd.hi[d] = std::max(nd.hi[d], p[k].x[d]);
-      }
     nd.first = first;
     nd.count = count;
     nd.left = nd.right = -1;
     nodes_.push_back(nd);
     return static_cast<int>(nodes_.size()) - 1;
   };
-  if (n > 0) todo.push_back({make_node(0, n), 0, n});
+  if (n > 0) todo.push_back({make_node(0, n, bounds_of(0, n)), 0, n});
   while (!todo.empty()) {
     const Pending job = todo.back();
     todo.pop_back();
@@ -521,14 +547,26 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
     for (int d = 1; d < 3; d++)
       if (nd.hi[d] - nd.lo[d] > nd.hi[axis] - nd.lo[axis]) axis = d;
     const double mid = 0.5 * (nd.lo[axis] + nd.hi[axis]);
-    auto *begin = p.data() + job.first, *end = begin + job.count;
-    int left_count =
-        static_cast<int>(std::partition(begin, end, [&](const BuildParticle &q) {
-                           return q.x[axis] < mid;
-                         }) - begin);
-    if (left_count == 0 || left_count == job.count) left_count = job.count / 2;    // coincident
-    const int left = make_node(job.first, left_count);
-    const int right = make_node(job.first + left_count, job.count - left_count);
+    // partition in place (x[axis] < mid first), taking each side's bounds on the way, so
+    // the children need no pass of their own
+    Bounds lb, rb;
+    BuildParticle *a = p.data() + job.first, *b = a + job.count;
+    while (true) {
+      while (a < b && a->x[axis] < mid) lb.add((a++)->x);
+      while (a < b && !((b - 1)->x[axis] < mid)) rb.add((--b)->x);
+      if (a >= b) break;
+      std::swap(*a, *(b - 1));    // now *a belongs left, *(b - 1) right
+      lb.add((a++)->x);
+      rb.add((--b)->x);
+    }
+    int left_count = static_cast<int>(a - (p.data() + job.first));
+    if (left_count == 0 || left_count == job.count) {    // coincident
+      left_count = job.count / 2;
+      lb = bounds_of(job.first, left_count);
+      rb = bounds_of(job.first + left_count, job.count - left_count);
+    }
+    const int left = make_node(job.first, left_count, lb);
+    const int right = make_node(job.first + left_count, job.count - left_count, rb);
     nodes_[job.node].left = left;
     nodes_[job.node].right = right;
     todo.push_back({right, job.first + left_count, job.count - left_count});
@@ -693,8 +731,9 @@ void GravityTree::walk(const double *lo, const double *hi, double target_eps_max
         lists.cells.add(nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
                         &field_f_[index * kMultipoleSize]);
       } else if (accepted || nd.left < 0) {
-        for (int k = nd.first; k < nd.first + nd.count; k++)
-          lists.particles.add(x_[k] + shift.x, y_[k] + shift.y, z_[k] + shift.z, m_[k], eps_[k]);
+        const int k = nd.first;
+        lists.particles.add_range(nd.count, &x_[k], &y_[k], &z_[k], &m_[k], &eps_[k], shift.x,
+                                  shift.y, shift.z);
       } else {
         lists.stack.push_back(nd.right);
         lists.stack.push_back(nd.left);
