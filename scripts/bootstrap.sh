@@ -6,18 +6,25 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 
-# liggghts, libliggghts-dev (LIGGGHTS 3.8) and libopenmpi-dev (its MPI): for pkddem-liggghts
-DEBIAN_PACKAGES=(cmake g++ ninja-build libgtest-dev python3-venv liggghts libliggghts-dev libopenmpi-dev)
-missing=()
-for pkg in "${DEBIAN_PACKAGES[@]}"; do
-  dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
-done
-if ((${#missing[@]})); then
+# Debian packages not yet installed, of those named; returns 1 if apt-get failed.
+install_debian_packages() {
+  local missing=() pkg
+  for pkg in "$@"; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
+  done
+  ((${#missing[@]})) || return 0
   echo "pkddem: installing Debian packages: ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
-fi
+  local SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq || return 1
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" || return 1
+}
+
+install_debian_packages cmake g++ ninja-build libgtest-dev python3-venv
+# LIGGGHTS 3.8 and its Open MPI, for pkddem-liggghts: without them the LAMMPS plugin still
+# builds, and tests/integration/test_liggghts.py says it skipped
+install_debian_packages liggghts libliggghts-dev libopenmpi-dev ||
+  echo "pkddem: WARNING: could not install liggghts, libliggghts-dev, libopenmpi-dev:" \
+       "pkddem-liggghts is not built" >&2
 
 # The venv is rebuilt only when requirements.txt changes.
 stamp=".venv/.requirements.sha256"
