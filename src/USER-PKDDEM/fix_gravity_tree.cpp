@@ -12,7 +12,6 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
-#include "group.h"
 #include "memory.h"
 #include "update.h"
 
@@ -57,7 +56,7 @@ double seconds_since(std::chrono::steady_clock::time_point start)
 
 FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eps_from_radius(false), potential_energy(nullptr), energy_local(0.0),
-    energy(0.0), energy_summed(false), stats_summed(false), group_count(0)
+    energy(0.0), energy_summed(false), stats_summed(false)
 {
   bool have_G = pkddem_gravitational_constant(update->unit_style, options.G);
   bool have_eps = false;
@@ -138,8 +137,10 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 0;
   peratom_freq = 1;
   dynamic_group_allow = 1;
-  std::fill(stats_local, stats_local + 5, 0.0);
-  std::fill(stats, stats + 5, 0.0);
+  std::fill(counts_local, counts_local + 3, 0.0);
+  std::fill(counts, counts + 3, 0.0);
+  std::fill(seconds_local, seconds_local + 3, 0.0);
+  std::fill(seconds, seconds + 3, 0.0);
 
   grow_arrays(atom->nmax);
   atom->add_callback(pkdcompat::ATOM_GROW);
@@ -336,12 +337,12 @@ void FixGravityTree::post_force(int)
     potential_energy[i] = 0.5 * m * phi[k];
     energy_local += potential_energy[i];
   }
-  stats_local[0] = tree_stats.pp;
-  stats_local[1] = tree_stats.pc;
-  stats_local[2] = build_seconds;
-  stats_local[3] = tree_stats.walk_seconds;
-  stats_local[4] = exchange_seconds;
-  group_count = group->count(igroup);
+  counts_local[0] = tree_stats.pp;
+  counts_local[1] = tree_stats.pc;
+  counts_local[2] = n;
+  seconds_local[0] = build_seconds;
+  seconds_local[1] = tree_stats.walk_seconds;
+  seconds_local[2] = exchange_seconds;
   energy_summed = stats_summed = false;
 }
 
@@ -359,12 +360,12 @@ double FixGravityTree::compute_scalar()
 double FixGravityTree::compute_vector(int n)
 {
   if (!stats_summed) {
-    MPI_Allreduce(stats_local, stats, 2, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Allreduce(stats_local + 2, stats + 2, 3, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(counts_local, counts, 3, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(seconds_local, seconds, 3, MPI_DOUBLE, MPI_MAX, world);
     stats_summed = true;
   }
-  if (n < 2) return group_count > 0 ? stats[n] / static_cast<double>(group_count) : 0.0;
-  return stats[n];
+  if (n < 2) return counts[2] > 0.0 ? counts[n] / counts[2] : 0.0;
+  return seconds[n - 2];
 }
 
 double FixGravityTree::memory_usage()

@@ -48,9 +48,10 @@ class FixGravityTree : public Fix {
 
   double energy_local, energy;
   bool energy_summed;
-  double stats_local[5], stats[5];    // pp, pc, build s, walk s, exchange s (per step)
+  // last evaluation: pp and pc interactions and group atoms (summed over ranks), and seconds
+  // of tree build, walk and exchange (the slowest rank's)
+  double counts_local[3], counts[3], seconds_local[3], seconds[3];
   bool stats_summed;
-  bigint group_count;
 
   void gather();
   void exchange_essential_trees(const pkddem::GravityTree &tree,

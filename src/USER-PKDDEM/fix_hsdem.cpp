@@ -296,7 +296,7 @@ bool FixHsdem::shared_local(int i, double margin) const
 
 // Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
 // closer than r_i + r_j + skin. Binned over local and ghost bodies; at least one local.
-void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies, double,
+void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies,
                                std::vector<std::pair<int, int>> &pairs) const
 {
   pairs.clear();
@@ -315,8 +315,6 @@ void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies, double,
   const double span[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
   for (int d = 0; d < 3; d++)
     dims[d] = std::max(1, std::min(1 << 10, static_cast<int>(span[d] / cell)));
-  for (int d = 0; d < 3; d++)
-    if (!(span[d] > 0.0)) dims[d] = 1;
   std::unordered_map<long, std::vector<int>> grid;
   auto cell_key = [&](int cx, int cy, int cz) {
     return (static_cast<long>(cx) * dims[1] + cy) * dims[2] + cz;
@@ -356,8 +354,8 @@ void FixHsdem::check_skin(double dt)
   double worst[2] = {0.0, 0.0};    // displacement since neighboring + drift, drift alone
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
-    const double since = std::sqrt(pkddem::norm2(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i])));
-    const double step = std::sqrt(pkddem::norm2(Vec3::load(v[i]))) * dt;
+    const double since = pkddem::norm(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i]));
+    const double step = pkddem::norm(Vec3::load(v[i])) * dt;
     worst[0] = std::max(worst[0], since + step);
     worst[1] = std::max(worst[1], step);
   }
@@ -404,7 +402,7 @@ void FixHsdem::drift(double dt)
   }
   if (nall == nlocal) nlocal_body_count = static_cast<int>(bodies.size());
   std::vector<std::pair<int, int>> pairs;
-  candidate_pairs(bodies, dt, pairs);
+  candidate_pairs(bodies, pairs);
 
   walls.clear();
   for (auto *wall : wall_fixes)
@@ -459,17 +457,16 @@ void FixHsdem::drift(double dt)
                                  static_cast<double>(c.collapse_events)};
   for (int k = 0; k < 5; k++) counts_local[k] += step_counts[k];
 
-  // keep the next drift inside the skin: re-neighbor now if it could leave it
-  double reach_local = 0.0, reach = 0.0;
+  // re-neighbor now if the next drift could leave the skin, or atoms merged away: one
+  // collective for both (the largest reach, and 1 where an atom is to be deleted)
+  double local[2] = {0.0, any_dead ? 1.0 : 0.0}, all[2];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const double since = std::sqrt(pkddem::norm2(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i])));
-    reach_local = std::max(reach_local, since + 2.0 * std::sqrt(pkddem::norm2(Vec3::load(v[i]))) * dt);
+    const double since = pkddem::norm(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i]));
+    local[0] = std::max(local[0], since + 2.0 * pkddem::norm(Vec3::load(v[i])) * dt);
   }
-  int dead_local = any_dead ? 1 : 0, dead_anywhere = 0;
-  MPI_Allreduce(&reach_local, &reach, 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(&dead_local, &dead_anywhere, 1, MPI_INT, MPI_MAX, world);
-  if (reach > 0.5 * neighbor->skin || dead_anywhere) next_reneighbor = update->ntimestep;
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (all[0] > 0.5 * neighbor->skin || all[1] > 0.0) next_reneighbor = update->ntimestep;
 }
 
 // The rank protocol: boundary events (those touching atoms that other ranks also hold) are

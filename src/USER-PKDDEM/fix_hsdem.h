@@ -77,7 +77,7 @@ class FixHsdem : public Fix {
   void kick();
   void check_skin(double dt);
   void drift(double dt);
-  void candidate_pairs(const std::vector<pkddem::HardSphere> &bodies, double dt,
+  void candidate_pairs(const std::vector<pkddem::HardSphere> &bodies,
                        std::vector<std::pair<int, int>> &pairs) const;
   bool shared_local(int i, double margin) const;
   void run_events(pkddem::HsdemDrift &engine);
