@@ -30,25 +30,13 @@ set_target_properties(LAMMPS::lammps PROPERTIES
   INTERFACE_LINK_LIBRARIES MPI::MPI_CXX)
 set(PKDDEM_LAMMPS_VERSION_STRING "22 Jul 2025")
 
-add_compile_options(-Wall -Wextra)
+# No semantic interposition: calls within the plugin (to its own non-inline functions) are
+# direct and may be inlined, not made through the PLT as -fPIC otherwise requires.
+add_compile_options(-Wall -Wextra -fno-semantic-interposition)
 
 # Engine-free physics kernels: no LAMMPS types, unit-tested alone.
-add_library(pkddem_core STATIC
-  src/USER-PKDDEM/core/ssdem_contact.cpp
-  src/USER-PKDDEM/core/ssdem_material.cpp
-  src/USER-PKDDEM/core/contact_history_store.cpp
-  src/USER-PKDDEM/core/multipole.cpp
-  src/USER-PKDDEM/core/gravity_tree.cpp
-  src/USER-PKDDEM/core/gravity_ewald.cpp
-  src/USER-PKDDEM/core/hard_sphere.cpp
-  src/USER-PKDDEM/core/hsdem_drift.cpp
-  src/USER-PKDDEM/core/wall_geometry.cpp
-  src/USER-PKDDEM/core/wall_spec.cpp)
-target_include_directories(pkddem_core PUBLIC src/USER-PKDDEM)
-# Gravity kernels: no errno from sqrt and no FP traps (nothing reads either), so their loops
-# with masked self pairs vectorise; -fopenmp-simd honours "omp simd" hints only (no OpenMP).
-set_source_files_properties(src/USER-PKDDEM/core/gravity_tree.cpp src/USER-PKDDEM/core/gravity_ewald.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
+include(cmake/PkddemCore.cmake)
+pkddem_add_core(pkddem_core "${CMAKE_SOURCE_DIR}/src")
 
 # The LAMMPS plugin: LAMMPS loads every file on LAMMPS_PLUGIN_PATH ending in plugin.so.
 configure_file(src/USER-PKDDEM/version_pkddem.h.in version_pkddem.h @ONLY)

@@ -1,6 +1,7 @@
 // pkddem bench: the cost of each term of the ssdem contact law, kernel alone (no LAMMPS):
 // nanoseconds per contact for each compiled variant, on contacts shaped like a dense bed's.
 // Build: part of the project (target pkddem_kernel_cost); run: build/bench/pkddem_kernel_cost
+#include "core/ssdem_batch.h"
 #include "core/ssdem_contact.h"
 
 #include <chrono>
@@ -61,6 +62,55 @@ template <bool D, bool F, bool R, bool T> double ns_per_contact(const SsdemParam
   return ns / (double(reps) * c.p.size());
 }
 
+// The same contacts through the batched law (ssdem_batch.h), listed, evaluated and written
+// back the way pair_style ssdem does: particle 2k is contact k's p, 2k + 1 its n.
+template <bool D, bool F, bool R, bool T> double ns_per_contact_batched(const SsdemParams &prm)
+{
+  Contacts c = make_contacts(2000);
+  const int count = static_cast<int>(c.p.size());
+  std::vector<double> v(6 * count), omega(6 * count), radius(2 * count), mass(2 * count);
+  for (int k = 0; k < count; k++) {
+    for (int side = 0; side < 2; side++) {
+      const SsdemSphere &s = side ? c.n[k] : c.p[k];
+      s.v.store(&v[3 * (2 * k + side)]);
+      s.omega.store(&omega[3 * (2 * k + side)]);
+      radius[2 * k + side] = s.radius;
+      mass[2 * k + side] = s.mass;
+    }
+  }
+  SsdemSphereArrays arrays;
+  arrays.v = arrays.v_pred = v.data();
+  arrays.omega = arrays.omega_pred = omega.data();
+  arrays.radius = radius.data();
+  arrays.mass = mass.data();
+  SsdemTerms terms;
+  terms.damping = D;
+  terms.friction = F;
+  terms.rolling = R;
+  terms.twisting = T;
+  static SsdemBatch batch;
+  const int reps = 2000;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int rep = 0; rep < reps; rep++) {
+    for (int k = 0; k < count; k++) {
+      batch.add(c.n[k].x - c.p[k].x, 2 * k, 2 * k + 1, false, 0, k);
+      if (batch.full() || k + 1 == count) {
+        ssdem_batch_eval(terms, batch, arrays, &prm, c.history.data(), 5e-6, true);
+        for (int l = 0; l < batch.size; l++) {
+          if (F || R || T) c.history[batch.slot[l]] = batch.history(l);
+          checksum += batch.force[0][l] + batch.torque_first[1][l];
+        }
+        batch.size = 0;
+      }
+    }
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() -
+                                                             start).count();
+  if (checksum == 1.2345) std::puts("");
+  return ns / (double(reps) * count);
+}
+
 }    // namespace
 
 int main()
@@ -88,5 +138,10 @@ int main()
   row("+ both", best([&] { return ns_per_contact<true, true, false, false>(prm); }));
   row("+ both, rolling", best([&] { return ns_per_contact<true, true, true, false>(prm); }));
   row("+ both, rolling, twisting", best([&] { return ns_per_contact<true, true, true, true>(prm); }));
+  std::printf("batched (%s build, %d lanes), gathers and scatters included\n",
+              ssdem_batch_build(), SsdemBatch::kLanes);
+  row("normal spring only", best([&] { return ns_per_contact_batched<false, false, false, false>(prm); }));
+  row("+ both", best([&] { return ns_per_contact_batched<true, true, false, false>(prm); }));
+  row("+ both, rolling, twisting", best([&] { return ns_per_contact_batched<true, true, true, true>(prm); }));
   return 0;
 }

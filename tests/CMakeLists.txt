@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 add_executable(pkddem_unit_tests
   unit/test_vec3.cpp
   unit/test_ssdem_contact.cpp
+  unit/test_ssdem_batch.cpp
   unit/test_ssdem_material.cpp
   unit/test_contact_history_store.cpp
   unit/test_multipole.cpp

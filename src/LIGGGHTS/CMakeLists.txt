@@ -21,24 +21,8 @@ set(PKDDEM_SRC "${CMAKE_CURRENT_SOURCE_DIR}/..")
 
 # The engine-free kernels, compiled again here with this project's compiler: they use no MPI and
 # no engine type, so the LAMMPS plugin and this launcher share every line of physics.
-add_library(pkddem_core_liggghts STATIC
-  ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_contact.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/ssdem_material.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/contact_history_store.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/wall_geometry.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/wall_spec.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/multipole.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_tree.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/hard_sphere.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/hsdem_drift.cpp)
-target_include_directories(pkddem_core_liggghts PUBLIC ${PKDDEM_SRC}/USER-PKDDEM)
-target_compile_options(pkddem_core_liggghts PRIVATE -Wall -Wextra)
-# as in the top-level CMakeLists.txt: the tree walk's kernels vectorise only without errno and
-# trapping semantics
-set_source_files_properties(${PKDDEM_SRC}/USER-PKDDEM/core/gravity_tree.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/core/gravity_ewald.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
+include("${PKDDEM_SRC}/../cmake/PkddemCore.cmake")
+pkddem_add_core(pkddem_core_liggghts "${PKDDEM_SRC}")
 
 # The adapters, the LAMMPS plugin's own sources compiled for LIGGGHTS (PKDDEM_LIGGGHTS: their
 # engine differences are in USER-PKDDEM/engine_compat.h, which then includes liggghts_compat.h

@@ -118,14 +118,27 @@ void FixSsdemState::post_run() { save_history(); }
 
 void FixSsdemState::copy_velocity(const double *v, const double *omega, double *to)
 {
-  std::copy(v, v + 3, to);
-  std::copy(omega, omega + 3, to + 3);
+  for (int k = 0; k < 3; k++) {
+    to[k] = v[k];
+    to[3 + k] = omega[k];
+  }
 }
 
+// The per-step loops run over the arrays' contiguous storage (restrict: no reloads after
+// each store).
 void FixSsdemState::record_end_velocities()
 {
-  double **v = atom->v, **omega = atom->omega;
-  for (int i = 0; i < atom->nlocal; i++) copy_velocity(v[i], omega[i], end_step[i]);
+  const int n = atom->nlocal;
+  if (n == 0) return;
+  const double *__restrict v = atom->v[0];
+  const double *__restrict omega = atom->omega[0];
+  double *__restrict end = end_step[0];
+  for (int i = 0; i < n; i++) {
+    for (int k = 0; k < 3; k++) {
+      end[NV * i + k] = v[3 * i + k];
+      end[NV * i + 3 + k] = omega[3 * i + k];
+    }
+  }
 }
 
 void FixSsdemState::setup_pre_force(int)
@@ -152,13 +165,21 @@ void FixSsdemState::setup(int)
 void FixSsdemState::pre_force(int)
 {
   if (!predicts()) return;
-  double **v = atom->v, **omega = atom->omega;
-  for (int i = 0; i < atom->nlocal; i++) {
-    // kept for a later setup only: this step's forces read the drift velocities from atom->v
-    copy_velocity(v[i], omega[i], drift[i]);
-    for (int k = 0; k < 3; k++) {
-      predicted[i][k] = 2.0 * v[i][k] - end_step[i][k];
-      predicted[i][3 + k] = 2.0 * omega[i][k] - end_step[i][3 + k];
+  const int n = atom->nlocal;
+  if (n > 0) {
+    const double *__restrict v = atom->v[0];
+    const double *__restrict omega = atom->omega[0];
+    const double *__restrict end = end_step[0];
+    double *__restrict last_drift = drift[0];
+    double *__restrict pred = predicted[0];
+    for (int i = 0; i < n; i++) {
+      for (int k = 0; k < 3; k++) {
+        // kept for a later setup only: this step's forces read the drift velocities from v
+        last_drift[NV * i + k] = v[3 * i + k];
+        last_drift[NV * i + 3 + k] = omega[3 * i + k];
+        pred[NV * i + k] = 2.0 * v[3 * i + k] - end[NV * i + k];
+        pred[NV * i + 3 + k] = 2.0 * omega[3 * i + k] - end[NV * i + 3 + k];
+      }
     }
   }
   comm_drift = false;
@@ -172,11 +193,13 @@ void FixSsdemState::end_of_step()
 
 int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
+  // (loops of NV, not std::copy: that calls memmove per atom)
   double *b = buf;
   for (int k = 0; k < n; k++) {
     const int i = list[k];
-    if (comm_drift) b = std::copy(drift[i], drift[i] + NV, b);
-    b = std::copy(predicted[i], predicted[i] + NV, b);
+    if (comm_drift)
+      for (int c = 0; c < NV; c++) *b++ = drift[i][c];
+    for (int c = 0; c < NV; c++) *b++ = predicted[i][c];
   }
   return static_cast<int>(b - buf);
 }
@@ -185,12 +208,9 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
 {
   const double *b = buf;
   for (int i = first; i < first + n; i++) {
-    if (comm_drift) {
-      std::copy(b, b + NV, drift[i]);
-      b += NV;
-    }
-    std::copy(b, b + NV, predicted[i]);
-    b += NV;
+    if (comm_drift)
+      for (int c = 0; c < NV; c++) drift[i][c] = *b++;
+    for (int c = 0; c < NV; c++) predicted[i][c] = *b++;
   }
 }
 

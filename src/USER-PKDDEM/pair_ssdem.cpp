@@ -6,6 +6,7 @@
 
 #include "fix_ssdem_state.h"
 
+#include "core/ssdem_batch.h"
 #include "core/ssdem_material.h"
 
 #include "atom.h"
@@ -34,13 +35,15 @@ using pkddem::Vec3;
 
 static constexpr int NSINGLE = 12;
 
+// the contiguous storage behind a per-atom array of LAMMPS (null where the rank has no atoms)
+template <class T> static T *flat(T *const *array) { return array ? array[0] : nullptr; }
+
 /* ---------------------------------------------------------------------- */
 
 PairSSDEM::PairSSDEM(LAMMPS *lmp) :
     Pair(lmp), overlap_warn(0.03), overlap_error(0.5), check_flag(1), fix_rigid(nullptr),
-    contact_mass(nullptr), fix_state(nullptr),
-    slots_built_at(-1), history_dirty(false), overlap_warnings(0),
-    worst_warned_overlap(0.0)
+    contact_mass(nullptr), batch(std::make_unique<pkddem::SsdemBatch>()), fix_state(nullptr),
+    slots_built_at(-1), history_dirty(false), overlap_warnings(0), worst_warned_overlap(0.0)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -280,26 +283,28 @@ double PairSSDEM::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-template <bool Rates> inline SsdemSphere PairSSDEM::sphere_state(int i) const
+// Where the contact law reads each atom's state: flat pointers into LAMMPS's per-atom arrays.
+// Rates: with the predicted velocities the dashpots and rolling/twisting need. A run's setup
+// repeats the last step's forces, and so reads the last step's drift velocities from the
+// state fix instead of v (last_drift).
+template <bool Rates> pkddem::SsdemSphereArrays PairSSDEM::sphere_arrays(bool last_drift) const
 {
-  SsdemSphere s;
-  s.x = Vec3::load(atom->x[i]);
-  s.v = Vec3::load(atom->v[i]);
-  s.omega = Vec3::load(atom->omega[i]);
-  if constexpr (Rates) {
-    if (update->setupflag) {    // a run's setup repeats the last step's forces
-      s.v = Vec3::load(fix_state->drift[i]);
-      s.omega = Vec3::load(fix_state->drift[i] + 3);
+  pkddem::SsdemSphereArrays a;
+  a.v = flat(atom->v);
+  a.omega = flat(atom->omega);
+  if (Rates) {
+    a.v_pred = flat(fix_state->predicted);
+    a.omega_pred = a.v_pred ? a.v_pred + 3 : nullptr;
+    a.pred_stride = FixSsdemState::NV;
+    if (last_drift) {
+      a.v = flat(fix_state->drift);
+      a.omega = a.v ? a.v + 3 : nullptr;
+      a.v_stride = FixSsdemState::NV;
     }
-    s.v_pred = Vec3::load(fix_state->predicted[i]);
-    s.omega_pred = Vec3::load(fix_state->predicted[i] + 3);
-  } else {
-    s.v_pred = s.v;
-    s.omega_pred = s.omega;
   }
-  s.radius = atom->radius[i];
-  s.mass = contact_mass[i];
-  return s;
+  a.radius = atom->radius;
+  a.mass = contact_mass;
+  return a;
 }
 
 // After each re-neighboring (atoms have moved between ranks and been sorted): the mass each
@@ -351,12 +356,12 @@ const double *PairSSDEM::setup_drift_velocity(int i) const
 // still the one communicated before the forces.
 SsdemSphere PairSSDEM::sphere(int i) const
 {
-  if (!terms_need_prediction()) return sphere_state<false>(i);
-  SsdemSphere s = sphere_state<true>(i);
-  if (i < atom->nlocal && !update->setupflag) {
-    s.v = Vec3::load(fix_state->drift[i]);
-    s.omega = Vec3::load(fix_state->drift[i] + 3);
-  }
+  SsdemSphere s;
+  if (!terms_need_prediction())
+    s = sphere_arrays<false>(false).sphere<false>(i);
+  else
+    s = sphere_arrays<true>(update->setupflag || i < atom->nlocal).sphere<true>(i);
+  s.x = Vec3::load(atom->x[i]);
   return s;
 }
 
@@ -387,99 +392,109 @@ void PairSSDEM::compute(int eflag, int vflag)
   }
 }
 
+// The contact loop in two passes per block of pairs: the neighbor list is scanned for pairs
+// that overlap, which are listed in a batch (core/ssdem_batch.h); the batch's law runs on all
+// of them at once, vectorised (flush_batch), and its forces and torques are added to the atoms.
 template <bool Damping, bool Friction, bool Rolling, bool Twisting>
 void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
 {
   constexpr bool kHistory = Friction || Rolling || Twisting;
+  constexpr bool kRates = Damping || Rolling || Twisting;
   if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
 
-  double **x = atom->x;
-  double **f = atom->f;
-  double **torque = atom->torque;
+  const double *x = flat(atom->x);
   const double *radius = atom->radius;
   const tagint *tag = atom->tag;
   const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const double dt = update->dt;
   const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
+  const pkddem::SsdemSphereArrays spheres = sphere_arrays<kRates>(!advance);
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  pkddem::SsdemBatch &b = *batch;
+  b.size = 0;
+  int lanes = 0;    // b.size, in a register: the stores into b could alias it
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    SsdemHistory *islots = kHistory ? &slots[first_slot[ii]] : nullptr;
-    unsigned char *itouch = kHistory ? &touching[first_slot[ii]] : nullptr;
-    // i's values in locals: the stores to f[j] below could alias them for all the compiler knows
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], radi = radius[i];
+    const int first = kHistory ? first_slot[ii] : 0;
+    // i's values in locals: the stores below could alias them for all the compiler knows
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], radi = radius[i];
     const tagint tagi = tag[i];
-    const int itype = type[i];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0, txi = 0.0, tyi = 0.0, tzi = 0.0;
+    const int irow = type[i] * ntypes1;
 
+    // Without branching on which pairs touch (a branch mispredicted on a good share of
+    // them): every pair is written into the next lane, which only a contact keeps.
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
+      const double delx = x[3 * j] - xi;
+      const double dely = x[3 * j + 1] - yi;
+      const double delz = x[3 * j + 2] - zi;
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = radi + radius[j];
-      if (rsq >= radsum * radsum) {
-        if (kHistory && itouch[jj]) {
-          itouch[jj] = 0;
-          islots[jj] = SsdemHistory();
-        }
-        continue;
+      const bool touch = rsq < radsum * radsum;
+      if (kHistory) {
+        const int slot = first + jj;
+        if (touching[slot] & !touch) slots[slot] = SsdemHistory();    // a contact that ended
+        touching[slot] = touch;
       }
-
       // the lower ID is "p": the same arithmetic on every rank that holds the pair
-      const bool i_is_p = tagi < tag[j];
-      const int p = i_is_p ? i : j;
-      const int n = i_is_p ? j : i;
-      SsdemHistory scratch;    // unused, and so not even built, where history is kept
-      SsdemHistory &history = kHistory ? islots[jj] : scratch;
-      SsdemContact c;
-      constexpr bool kRates = Damping || Rolling || Twisting;
-      if (!pkddem::ssdem_contact<Damping, Friction, Rolling, Twisting>(
-              params_of(itype, type[j]), sphere_state<kRates>(p), sphere_state<kRates>(n),
-              history, dt, advance, c))
-        continue;    // (only by round-off: the test above said they overlap)
-      if (kHistory) itouch[jj] = 1;
-
-      const double rmin = std::min(radi, radius[j]);
-      if (c.overlap > overlap_warn * rmin) overlap_alarm(i, j, c.overlap, rmin);
-
-      // values, not references into c: lets the results stay in registers
-      const Vec3 fi = i_is_p ? c.force : -c.force;
-      const Vec3 ti = i_is_p ? c.torque_p : c.torque_n;
-      const Vec3 tj = i_is_p ? c.torque_n : c.torque_p;
-      fxi += fi.x;
-      fyi += fi.y;
-      fzi += fi.z;
-      txi += ti.x;
-      tyi += ti.y;
-      tzi += ti.z;
-      if (j < nlocal) {
-        f[j][0] -= fi.x;
-        f[j][1] -= fi.y;
-        f[j][2] -= fi.z;
-        torque[j][0] += tj.x;
-        torque[j][1] += tj.y;
-        torque[j][2] += tj.z;
+      b.set(lanes, Vec3(delx, dely, delz), i, j, tag[j] < tagi, irow + type[j], first + jj);
+      lanes += touch;
+      if (lanes == pkddem::SsdemBatch::kLanes) {
+        b.size = lanes;
+        flush_batch<kHistory>(spheres, advance);
+        lanes = 0;
       }
-      if (evflag) ev_tally_xyz(i, j, nlocal, 0, c.energy, 0.0, fi.x, fi.y, fi.z, delx, dely, delz);
     }
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
-    torque[i][0] += txi;
-    torque[i][1] += tyi;
-    torque[i][2] += tzi;
   }
+  b.size = lanes;
+  flush_batch<kHistory>(spheres, advance);
   if (kHistory && advance) history_dirty = true;
+}
+
+template <bool History>
+void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advance)
+{
+  pkddem::SsdemBatch &b = *batch;
+  if (b.size == 0) return;
+  pkddem::ssdem_batch_eval(terms, b, spheres, params.data(), slots.data(), update->dt, advance);
+
+  double *f = flat(atom->f);
+  double *torque = flat(atom->torque);
+  const int nlocal = atom->nlocal;
+  for (int k = 0; k < b.size; k++) {
+    const int i = b.first[k], j = b.second[k];
+    if (History && advance) slots[b.slot[k]] = b.history(k);
+    const double rmin = std::min(spheres.radius[i], spheres.radius[j]);
+    if (b.overlap[k] > overlap_warn * rmin) overlap_alarm(i, j, b.overlap[k], rmin);
+
+    // i is owned; j, owned or a ghost, gets its share only where owned (newton off)
+    const Vec3 force = b.force_on_first(k), ti = b.torque_on_first(k);
+    f[3 * i] += force.x;
+    f[3 * i + 1] += force.y;
+    f[3 * i + 2] += force.z;
+    torque[3 * i] += ti.x;
+    torque[3 * i + 1] += ti.y;
+    torque[3 * i + 2] += ti.z;
+    if (j < nlocal) {
+      const Vec3 tj = b.torque_on_second(k);
+      f[3 * j] -= force.x;
+      f[3 * j + 1] -= force.y;
+      f[3 * j + 2] -= force.z;
+      torque[3 * j] += tj.x;
+      torque[3 * j + 1] += tj.y;
+      torque[3 * j + 2] += tj.z;
+    }
+    if (evflag)
+      ev_tally_xyz(i, j, nlocal, 0, b.energy[k], 0.0, force.x, force.y, force.z,
+                   -b.rho[0][k], -b.rho[1][k], -b.rho[2][k]);
+  }
+  b.size = 0;
 }
 
 /* ---------------------------------------------------------------------- */

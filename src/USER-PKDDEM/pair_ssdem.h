@@ -7,8 +7,10 @@
 #include "pair.h"
 
 #include "core/contact_history_store.h"
+#include "core/ssdem_batch.h"
 #include "core/ssdem_contact.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -80,12 +82,12 @@ class PairSSDEM : public Pair {
 
  protected:
   template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);
+  template <bool History> void flush_batch(const pkddem::SsdemSphereArrays &, bool advance);
   void allocate();
   void check_timestep();
   void overlap_alarm(int i, int j, double overlap, double radius) const;
   pkddem::SsdemSphere sphere(int i) const;
-  // Rates: with the predicted velocities the dashpots and rolling/twisting need
-  template <bool Rates> pkddem::SsdemSphere sphere_state(int i) const;
+  template <bool Rates> pkddem::SsdemSphereArrays sphere_arrays(bool last_drift) const;
   const pkddem::SsdemHistory *history_of(int i, int j) const;
 
   // settings
@@ -108,6 +110,9 @@ class PairSSDEM : public Pair {
   std::vector<double> mass_rigid;
   const double *contact_mass;    // mass_rigid, or atom->rmass without rigid bodies
   void update_rigid_masses();
+
+  // the contact loop's block of overlapping pairs (first: the owned atom)
+  std::unique_ptr<pkddem::SsdemBatch> batch;
 
   // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
   FixSsdemState *fix_state;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <utility>
 
 using namespace pkddem;
 using namespace pkddem::testing;
@@ -282,4 +284,45 @@ TEST(SsdemContact, AnEvaluationWithoutUpdateRepeatsASlidingForce)
   ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, h, 1e-6, false, repeated));
   EXPECT_NEAR(norm(repeated.force - stepped.force), 0.0, 1e-12 * norm(stepped.force));
   EXPECT_NEAR(norm(repeated.tangential_force), 0.3 * std::fabs(stepped.normal_force), 1e-12);
+}
+
+TEST(SsdemContact, TouchingWithZeroOverlapByRoundingIsFinite)
+{
+  // Spheres whose centres are closer than the sum of the radii (rsq < radsum^2: a contact) by
+  // so little that the overlap radsum - sqrt(rsq) rounds to exactly 0, approaching at the last
+  // drift and parting at the next: the dashpot's weights divide the overlap by the distances
+  // travelled, and must give a finite, zero force (a NaN here once stopped a run).
+  const double r = 0.0025, radsum = 2 * r;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Vec3 x{}, dir{};
+  for (int k = 0; k < 10000; k++) {
+    dir = {u(rng), u(rng), u(rng)};
+    dir = (1.0 / norm(dir)) * dir;
+    x = radsum * dir;
+    if (norm2(x) < radsum * radsum && radsum - std::sqrt(norm2(x)) == 0.0) break;
+  }
+  ASSERT_TRUE(norm2(x) < radsum * radsum && radsum - std::sqrt(norm2(x)) == 0.0);
+  const double m = 1.6e-4;
+  for (int index = 0; index < 16; index++) {
+    SsdemTerms t;
+    t.damping = index & 1;
+    t.friction = index & 2;
+    t.rolling = index & 4;
+    t.twisting = index & 8;
+    // closing or opening over the last drift, and over the next (the predicted velocity)
+    for (const auto &[vn, vn_next] : {std::pair{-1e-3, -1e-3}, {-1e-3, 1e-3}, {1e-3, 1e-3},
+                                      {1e-3, -1e-3}}) {
+      SsdemSphere p = sphere({0, 0, 0}, r, m), n = sphere(x, r, m, vn * dir + Vec3{0, 0, 1e-4});
+      n.v_pred = vn_next * dir + Vec3{0, 0, 1e-4};
+      SsdemHistory h;
+      SsdemContact c;
+      ASSERT_TRUE(ssdem_contact_dynamic(t, params(100, 0.8, 0.8, 0.5, 0.05, 0.05), p, n, h,
+                                        1e-6, true, c));
+      EXPECT_EQ(c.overlap, 0.0);
+      for (double v : {c.force.x, c.force.y, c.force.z, c.torque_p.x, c.torque_p.y, c.torque_p.z,
+                       c.torque_n.x, c.torque_n.y, c.torque_n.z, c.energy, h.spring.x})
+        EXPECT_TRUE(std::isfinite(v)) << "terms " << index << ", vn " << vn << " " << vn_next;
+    }
+  }
 }

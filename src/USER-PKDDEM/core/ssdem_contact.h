@@ -34,6 +34,9 @@ inline double contact_time(double kn, double en, double reduced_mass)
   return M_PI * std::sqrt(reduced_mass / kn) / std::sqrt(1.0 - zeta * zeta);
 }
 
+// The reduced mass of a pair (symmetric in its arguments, bit for bit).
+inline double reduced_mass(double m1, double m2) { return m1 * m2 / (m1 + m2); }
+
 // Per type pair, everything that does not depend on the two particles, precomputed once:
 // dashpot C = factor * sqrt(mu), contact time tau = tau_factor * sqrt(mu).
 struct SsdemParams {
@@ -129,8 +132,7 @@ struct SsdemFrame {
   Vec3 normal;               // unit, from p towards n
   double overlap;
   double lever_p, lever_n;   // from each centre to the contact point (S12's l_p, l_n)
-  double sqrt_mu;            // square root of the reduced mass (0: to be computed)
-  double inv_mass_sum;       // 1/m_p + 1/m_n, from which sqrt_mu is computed when needed
+  double reduced_mass;       // m_p m_n / (m_p + m_n), used where the history has none yet
   Vec3 u_drift;              // n's surface velocity relative to p's, half-step velocities
   Vec3 u_pred;               // the same with the velocities predicted at the force's time
   double twist_rate;         // the pair's mean spin about the normal (the spring's twist)
@@ -152,10 +154,12 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
   const Vec3 ut_pred = f.u_pred - un_pred * nhat;
   const double un_drift = dot(f.u_drift, nhat);
 
+  // Written without branches (selects only), so that a loop over many contacts vectorises
+  // (ssdem_batch.h): both sides of each choice are computed, the unused one discarded.
   double sqrt_mu = 0.0;
   if constexpr (kRates) {
     sqrt_mu = history.sqrt_reduced_mass;
-    if (sqrt_mu == 0.0) sqrt_mu = 1.0 / std::sqrt(f.inv_mass_sum);
+    sqrt_mu = select(sqrt_mu == 0.0, std::sqrt(f.reduced_mass), sqrt_mu);
   }
 
   // The dashpot force jumps where a contact begins and ends: its impulse over the step must
@@ -164,11 +168,13 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
   // force covers [t - h/2, t + h/2]; at the first step of a contact it covers instead the time
   // since the surfaces met (x / |u_n| over the last drift, whose velocity is v), at the last
   // one the time until they part (over the next drift, whose velocity is extrapolated).
+  // (the unused side of each select may divide by zero: its inf or NaN is discarded)
   double dashpot_weight = 1.0;
   if constexpr (Damping) {
-    const double un_next = 2.0 * un_pred - un_drift;
-    const double since_met = -un_drift * dt > overlap ? overlap / (-un_drift * dt) : 0.5;
-    const double until_parted = un_next * dt > overlap ? overlap / (un_next * dt) : 0.5;
+    const double approach = -un_drift * dt;                      // over the last drift
+    const double recession = (2.0 * un_pred - un_drift) * dt;    // over the next one
+    const double since_met = select(approach > overlap, overlap / approach, 0.5);
+    const double until_parted = select(recession > overlap, overlap / recession, 0.5);
     dashpot_weight = since_met + until_parted;
   }
 
@@ -181,28 +187,28 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
   if constexpr (Friction) {
     Vec3 spring = history.spring;
     if (update_history) {
-      if (!is_zero(history.normal)) {
-        // S12's two stages: turn S with the pair's mean spin about the normal, then with the
-        // normal itself from its last direction to the new one.
-        spring = rotate_between(rotate_by(spring, (dt * f.twist_rate) * history.normal),
-                                history.normal, nhat);
-      }
+      // S12's two stages: turn S with the pair's mean spin about the normal, then with the
+      // normal itself from its last direction to the new one (a new contact has neither)
+      const Vec3 turned = rotate_by_then_between(spring, (dt * f.twist_rate) * history.normal,
+                                                 history.normal, nhat);
+      spring = select(is_zero(history.normal), spring, turned);
       spring += dt * (f.u_drift - un_drift * nhat);
     }
     ft = c.kt * spring;
     if constexpr (Damping) ft += (dashpot_weight * c.ct_factor * sqrt_mu) * ut_pred;
     const double ft_max = c.mus * fn_abs;
     const double ft_sq = norm2(ft);
-    const bool slip = ft_sq > ft_max * ft_max ||
-        (!update_history && history.slipping != 0.0 && !is_zero(spring));
-    if (update_history) history.slipping = slip ? 1.0 : 0.0;
-    if (slip) {
-      // slip: the force sits on the Coulomb limit along S (along u_t for an empty spring)
-      const double s_len = norm(spring);
-      const Vec3 dir = s_len > 0.0 ? (1.0 / s_len) * spring : (1.0 / std::sqrt(ft_sq)) * ft;
-      ft = ft_max * dir;
-      spring = (ft_max * c.kt_inv) * dir;
-    }
+    const double s_sq = norm2(spring);
+    // (a force evaluated without advancing the history repeats the last one's slip)
+    const bool slip = (ft_sq > ft_max * ft_max) |
+        (!update_history & (history.slipping != 0.0) & (s_sq != 0.0));
+    if (update_history) history.slipping = select(slip, 1.0, 0.0);
+    // slip: the force sits on the Coulomb limit along S (along u_t for an empty spring)
+    const bool along_spring = s_sq > 0.0;
+    const Vec3 axis = select(along_spring, spring, ft);
+    const double to_limit = ft_max / std::sqrt(select(along_spring, s_sq, ft_sq));
+    ft = select(slip, to_limit * axis, ft);
+    spring = select(slip, (to_limit * c.kt_inv) * axis, spring);
     if (update_history) history.spring = spring;
     energy += 0.5 * c.kt * norm2(spring);
   }
@@ -222,28 +228,25 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
 
   if constexpr (Rolling || Twisting) {
     // bouncing contacts, younger than one contact time, feel no rolling or twisting friction
-    if (history.age >= c.tau_factor * sqrt_mu) {
-      if constexpr (Rolling) {
-        // S12: v_rot = l_p (w_p x n) - l_n (w_n x n) = w' x n with w' = l_p w_p - l_n w_n, and
-        // the torque's direction (v_rot x n) / |v_rot| is -w'_perp / |w'_perp|, w'_perp the
-        // part of w' normal to n: no cross product needed.
-        const Vec3 w_perp = f.roll_spin - dot(f.roll_spin, nhat) * nhat;
-        const double w_perp_len = std::sqrt(norm2(w_perp));
-        if (w_perp_len > 0.0) {
-          // one lever arm (the reduced radius) for both, so the couple conserves spin
-          const Vec3 m = (-c.mur * fn_abs * f.roll_arm / w_perp_len) * w_perp;
-          torque_p += m;
-          torque_n -= m;
-        }
-      }
-      if constexpr (Twisting) {
-        if (f.twist_spin != 0.0) {
-          const double rc = std::sqrt(std::fmax(f.contact_radius_sq, 0.0));
-          const Vec3 m = (std::copysign(c.mut * fn_abs * rc, f.twist_spin)) * nhat;
-          torque_p += m;
-          torque_n -= m;
-        }
-      }
+    const bool settled = history.age >= c.tau_factor * sqrt_mu;
+    if constexpr (Rolling) {
+      // S12: v_rot = l_p (w_p x n) - l_n (w_n x n) = w' x n with w' = l_p w_p - l_n w_n, and
+      // the torque's direction (v_rot x n) / |v_rot| is -w'_perp / |w'_perp|, w'_perp the
+      // part of w' normal to n: no cross product needed. One lever arm (the reduced radius)
+      // for both spheres, so the couple conserves spin.
+      const Vec3 w_perp = f.roll_spin - dot(f.roll_spin, nhat) * nhat;
+      const double w_perp_len = std::sqrt(norm2(w_perp));
+      const double scale = -c.mur * fn_abs * f.roll_arm / w_perp_len;
+      const Vec3 m = select(settled & (w_perp_len > 0.0), scale * w_perp, Vec3());
+      torque_p += m;
+      torque_n -= m;
+    }
+    if constexpr (Twisting) {
+      const double rc = std::sqrt(select(f.contact_radius_sq > 0.0, f.contact_radius_sq, 0.0));
+      const double magnitude = std::copysign(c.mut * fn_abs * rc, f.twist_spin);
+      const Vec3 m = select(settled & (f.twist_spin != 0.0), magnitude * nhat, Vec3());
+      torque_p += m;
+      torque_n -= m;
     }
   }
 
@@ -256,21 +259,15 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
   out.energy = energy;
 }
 
-// Evaluates the contact of spheres p and n (the order is the caller's: p must be the same
-// particle of the pair every step, since `history` is kept in p's frame). Returns false, leaving
-// `out` untouched, when the spheres do not overlap. update_history = false evaluates without
-// advancing the spring or the age (LAMMPS's setup and single()).
+// The frame of overlapping spheres p and n (rsq = |x_n - x_p|^2, known to be below the square
+// of the sum of their radii), filled as far as the variant's terms need.
 template <bool Damping, bool Friction, bool Rolling, bool Twisting>
-PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
-                                     const SsdemSphere &n, SsdemHistory &history, double dt,
-                                     bool update_history, SsdemContact &out)
+PKDDEM_HOT_INLINE SsdemFrame sphere_frame(const SsdemSphere &p, const SsdemSphere &n,
+                                          const Vec3 &rho, double rsq,
+                                          const SsdemHistory &history)
 {
-  const Vec3 rho = n.x - p.x;
-  const double rsq = norm2(rho);
-  const double radsum = p.radius + n.radius;
-  if (rsq >= radsum * radsum) return false;
-
   SsdemFrame f;
+  const double radsum = p.radius + n.radius;
   const double r = std::sqrt(rsq);
   const double rinv = 1.0 / r;
   f.normal = rinv * rho;
@@ -286,7 +283,7 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
   };
   if constexpr (Damping || Rolling || Twisting) {
     f.u_pred = surface_velocity(p.v_pred, p.omega_pred, n.v_pred, n.omega_pred);
-    f.inv_mass_sum = 1.0 / p.mass + 1.0 / n.mass;
+    f.reduced_mass = reduced_mass(p.mass, n.mass);
   } else {
     f.u_pred = Vec3();
   }
@@ -300,6 +297,23 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
     f.twist_spin = dot(n.omega_pred - p.omega_pred, f.normal);
     f.contact_radius_sq = p.radius * p.radius - f.lever_p * f.lever_p;
   }
+  return f;
+}
+
+// Evaluates the contact of spheres p and n (the order is the caller's: p must be the same
+// particle of the pair every step, since `history` is kept in p's frame). Returns false, leaving
+// `out` untouched, when the spheres do not overlap. update_history = false evaluates without
+// advancing the spring or the age (LAMMPS's setup and single()).
+template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
+                                     const SsdemSphere &n, SsdemHistory &history, double dt,
+                                     bool update_history, SsdemContact &out)
+{
+  const Vec3 rho = n.x - p.x;
+  const double rsq = norm2(rho);
+  const double radsum = p.radius + n.radius;
+  if (rsq >= radsum * radsum) return false;
+  const SsdemFrame f = sphere_frame<Damping, Friction, Rolling, Twisting>(p, n, rho, rsq, history);
   ssdem_law<Damping, Friction, Rolling, Twisting>(c, f, history, dt, update_history, out);
   return true;
 }
@@ -327,7 +341,7 @@ PKDDEM_HOT_INLINE void ssdem_wall_contact(const SsdemParams &c, const SsdemSpher
   };
   if constexpr (Damping || Rolling || Twisting) {
     f.u_pred = surface_velocity(p.v_pred, p.omega_pred);
-    f.inv_mass_sum = 1.0 / p.mass;
+    f.reduced_mass = p.mass;
   } else {
     f.u_pred = Vec3();
   }

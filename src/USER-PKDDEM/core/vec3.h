@@ -34,7 +34,15 @@ inline Vec3 cross(const Vec3 &a, const Vec3 &b)
 }
 inline double norm2(const Vec3 &a) { return dot(a, a); }
 inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
-inline bool is_zero(const Vec3 &a) { return a.x == 0.0 && a.y == 0.0 && a.z == 0.0; }
+// (& not &&: no branches, for vectorisable kernels)
+inline bool is_zero(const Vec3 &a) { return (a.x == 0.0) & (a.y == 0.0) & (a.z == 0.0); }
+
+// c ? a : b, for branch-free (vectorisable) kernels: both arguments are evaluated.
+inline double select(bool c, double a, double b) { return c ? a : b; }
+inline Vec3 select(bool c, const Vec3 &a, const Vec3 &b)
+{
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 
 // The rotation that takes unit vector `from` to unit vector `to` about their common normal,
 // applied to v: v - ((from + to).v / (1 + cos)) (from + to) + 2 (from.v) to.
@@ -54,6 +62,20 @@ inline Vec3 rotate_by(const Vec3 &v, const Vec3 &phi)
   const Vec3 b = 0.5 * phi;
   const double b2 = norm2(b);
   return v + (2.0 / (1.0 + b2)) * (cross(b, v) + dot(b, v) * b - b2 * v);
+}
+
+// rotate_between(rotate_by(v, phi), from, to), with one division for both (the two
+// denominators' product) instead of two: the spring rotation of the contact law.
+inline Vec3 rotate_by_then_between(const Vec3 &v, const Vec3 &phi, const Vec3 &from,
+                                   const Vec3 &to)
+{
+  const Vec3 b = 0.5 * phi;
+  const double b2 = norm2(b);
+  const Vec3 sum = from + to;
+  const double c = dot(from, to);
+  const double inv = 1.0 / ((1.0 + b2) * (1.0 + c));
+  const Vec3 turned = v + (2.0 * (1.0 + c) * inv) * (cross(b, v) + dot(b, v) * b - b2 * v);
+  return turned - (dot(sum, turned) * (1.0 + b2) * inv) * sum + (2.0 * dot(from, turned)) * to;
 }
 
 }    // namespace pkddem

@@ -1,0 +1,49 @@
+# pkddem_add_core(TARGET SRC): the engine-free kernels (src/USER-PKDDEM/core/) as a static
+# library, for the LAMMPS plugin (CMakeLists.txt) and for pkddem-liggghts (src/LIGGGHTS/), so
+# that both are built from one list with the same options.
+function(pkddem_add_core target src)
+  set(core "${src}/USER-PKDDEM/core")
+  add_library(${target} STATIC
+    ${core}/ssdem_contact.cpp
+    ${core}/ssdem_batch.cpp
+    ${core}/ssdem_batch_dispatch.cpp
+    ${core}/ssdem_material.cpp
+    ${core}/contact_history_store.cpp
+    ${core}/multipole.cpp
+    ${core}/gravity_tree.cpp
+    ${core}/gravity_ewald.cpp
+    ${core}/hard_sphere.cpp
+    ${core}/hsdem_drift.cpp
+    ${core}/wall_geometry.cpp
+    ${core}/wall_spec.cpp)
+  target_include_directories(${target} PUBLIC "${src}/USER-PKDDEM")
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # Vectorised kernels: no errno from sqrt and no FP traps (nothing reads either), so loops
+  # with masked lanes vectorise; -fopenmp-simd honours "omp simd" hints only (no OpenMP).
+  # No fused multiply-adds in the contact law: each build gives the scalar law's results.
+  # The batched contact law also keeps loads out of conditional blocks (-fno-tree-sink): a
+  # load sunk under a select would need a masked gather, which AVX2 lacks.
+  set(vector_options -fno-math-errno -fno-trapping-math -fopenmp-simd)
+  set(batch_options ${vector_options} -ffp-contract=off -fno-tree-sink)
+  set_source_files_properties(${core}/gravity_tree.cpp ${core}/gravity_ewald.cpp
+    PROPERTIES COMPILE_OPTIONS "${vector_options}")
+  set_source_files_properties(${core}/ssdem_batch.cpp PROPERTIES COMPILE_OPTIONS "${batch_options}")
+  # The batched contact law once more for each wider x86 instruction set; the dispatcher picks
+  # the widest this CPU runs.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    # GCC's generic tuning emulates gathers with scalar loads (for CPUs whose microcode makes
+    # them slow); the law reads its spheres by index, for which the gather instructions are
+    # about 10% faster on the CPUs measured (docs/bench_ssdem.md).
+    set(gather_options -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
+    foreach(isa x86-64-v3 x86-64-v4)
+      string(REPLACE "-" "_" isa_name ${isa})
+      add_library(${target}_batch_${isa_name} OBJECT ${core}/ssdem_batch.cpp)
+      target_include_directories(${target}_batch_${isa_name} PRIVATE "${src}/USER-PKDDEM")
+      target_compile_definitions(${target}_batch_${isa_name} PRIVATE PKDDEM_BATCH_ISA=${isa_name})
+      target_compile_options(${target}_batch_${isa_name} PRIVATE -Wall -Wextra -march=${isa} ${gather_options})
+      set_target_properties(${target}_batch_${isa_name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_sources(${target} PRIVATE $<TARGET_OBJECTS:${target}_batch_${isa_name}>)
+    endforeach()
+    target_compile_definitions(${target} PRIVATE PKDDEM_BATCH_X86=1)
+  endif()
+endfunction()

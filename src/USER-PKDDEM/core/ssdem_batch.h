@@ -1,0 +1,150 @@
+// pkddem: the contact law of ssdem_contact.h on a block of sphere pairs at once. The engine
+// lists the pairs that overlap in an SsdemBatch; one call evaluates them all in one
+// vectorisable loop, reading each sphere's state from the engine's own per-particle arrays
+// (SsdemSphereArrays) and each contact's history from the engine's slots; the engine then
+// adds the results to its particles. The arithmetic runs on as many pairs at a time as the
+// CPU's vector unit holds, and the pairs are listed without copying the spheres.
+// A pair enters as (first, second) in the engine's order, with a flag saying which is the
+// law's "p" (the one whose frame keeps the history): the swap is made inside the vector loop,
+// so that listing pairs takes no data-dependent branch.
+#ifndef PKDDEM_CORE_SSDEM_BATCH_H
+#define PKDDEM_CORE_SSDEM_BATCH_H
+
+#include "ssdem_contact.h"
+
+#include <string>
+#include <vector>
+
+namespace pkddem {
+
+constexpr int kSsdemBatchLanes = 32;
+
+inline Vec3 lane(const double (&a)[3][kSsdemBatchLanes], int k)
+{
+  return {a[0][k], a[1][k], a[2][k]};
+}
+
+inline void set_lane(double (&a)[3][kSsdemBatchLanes], int k, const Vec3 &v)
+{
+  a[0][k] = v.x;
+  a[1][k] = v.y;
+  a[2][k] = v.z;
+}
+
+// The engine's per-particle arrays, flat: particle i's velocity is v[v_stride * i + 0..2].
+// The predicted velocities are read only by variants with rates (damping, rolling, twisting).
+struct SsdemSphereArrays {
+  const double *v = nullptr, *omega = nullptr;
+  const double *v_pred = nullptr, *omega_pred = nullptr;
+  int v_stride = 3, pred_stride = 3;
+  const double *radius = nullptr, *mass = nullptr;
+
+  // (indexed, not through a pointer to particle i: the form the vectoriser turns into gathers)
+  template <bool Rates> SsdemSphere sphere(int i) const
+  {
+    const int iv = v_stride * i, ip = pred_stride * i;
+    SsdemSphere s;
+    s.x = Vec3();
+    s.v = {v[iv], v[iv + 1], v[iv + 2]};
+    s.omega = {omega[iv], omega[iv + 1], omega[iv + 2]};
+    s.v_pred = Rates ? Vec3(v_pred[ip], v_pred[ip + 1], v_pred[ip + 2]) : s.v;
+    s.omega_pred = Rates ? Vec3(omega_pred[ip], omega_pred[ip + 1], omega_pred[ip + 2]) : s.omega;
+    s.radius = radius[i];
+    s.mass = mass[i];
+    return s;
+  }
+};
+
+struct SsdemBatch {
+  static constexpr int kLanes = kSsdemBatchLanes;
+  int size = 0;
+
+  // in: x_second - x_first, the two particles' indices, 1 where second is p (else 0), the
+  // type pair's index into the parameter table, the contact's history slot
+  alignas(64) double rho[3][kLanes];
+  alignas(64) int first[kLanes], second[kLanes];
+  alignas(64) double second_is_p[kLanes];
+  alignas(64) int param[kLanes], slot[kLanes];
+  // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
+  // contact the one it starts with
+  alignas(64) double sqrt_mu_in[kLanes];
+  // out: the history advanced (variants with history), the force on first (on second:
+  // -force), the torques, the overlap and the elastic energy
+  alignas(64) double spring[3][kLanes], normal[3][kLanes];
+  alignas(64) double age[kLanes], sqrt_reduced_mass[kLanes], slipping[kLanes];
+  alignas(64) double force[3][kLanes], torque_first[3][kLanes], torque_second[3][kLanes];
+  alignas(64) double overlap[kLanes], energy[kLanes];
+
+  bool full() const { return size == kLanes; }
+  // Writes a pair into lane k (k < kLanes), which counts once size is past it.
+  void set(int k, const Vec3 &rho_12, int i1, int i2, bool second_p, int param_index,
+           int history_slot)
+  {
+    set_lane(rho, k, rho_12);
+    first[k] = i1;
+    second[k] = i2;
+    second_is_p[k] = second_p;
+    param[k] = param_index;
+    slot[k] = history_slot;
+  }
+  // Appends a pair; returns its lane.
+  int add(const Vec3 &rho_12, int i1, int i2, bool second_p, int param_index, int history_slot)
+  {
+    set(size, rho_12, i1, i2, second_p, param_index, history_slot);
+    return size++;
+  }
+  void set_history(int k, const SsdemHistory &h)
+  {
+    set_lane(spring, k, h.spring);
+    set_lane(normal, k, h.normal);
+    age[k] = h.age;
+    sqrt_reduced_mass[k] = h.sqrt_reduced_mass;
+    slipping[k] = h.slipping;
+  }
+  SsdemHistory history(int k) const
+  {
+    SsdemHistory h;
+    h.spring = lane(spring, k);
+    h.normal = lane(normal, k);
+    h.age = age[k];
+    h.sqrt_reduced_mass = sqrt_reduced_mass[k];
+    h.slipping = slipping[k];
+    return h;
+  }
+  Vec3 force_on_first(int k) const { return lane(force, k); }
+  Vec3 torque_on_first(int k) const { return lane(torque_first, k); }
+  Vec3 torque_on_second(int k) const { return lane(torque_second, k); }
+};
+
+PKDDEM_HOT_INLINE SsdemSphere select(bool c, const SsdemSphere &a, const SsdemSphere &b)
+{
+  SsdemSphere s;
+  s.x = select(c, a.x, b.x);
+  s.v = select(c, a.v, b.v);
+  s.omega = select(c, a.omega, b.omega);
+  s.v_pred = select(c, a.v_pred, b.v_pred);
+  s.omega_pred = select(c, a.omega_pred, b.omega_pred);
+  s.radius = select(c, a.radius, b.radius);
+  s.mass = select(c, a.mass, b.mass);
+  return s;
+}
+
+// Evaluates every lane of the batch, with the terms chosen at run time and the widest vector
+// instructions this CPU has. params: the table that param[] indexes; history: the slots that
+// slot[] indexes (read only: the advanced history is written to the batch; unused without
+// history terms).
+void ssdem_batch_eval(const SsdemTerms &terms, SsdemBatch &batch, const SsdemSphereArrays &spheres,
+                      const SsdemParams *params, const SsdemHistory *history, double dt,
+                      bool update_history);
+
+// The builds of the batched law this CPU runs ("generic", "x86-64-v3", "x86-64-v4"; all give
+// the same results), the one ssdem_batch_eval runs (the default below, or the environment's
+// PKDDEM_BATCH_BUILD), and a switch to another (false: not one this CPU runs).
+std::vector<std::string> ssdem_batch_builds();
+const char *ssdem_batch_build();
+bool use_ssdem_batch_build(const std::string &name);
+inline constexpr const char *kSsdemBatchDefaultBuild = "x86-64-v4";
+
+}    // namespace pkddem
+
+#endif

@@ -1,0 +1,91 @@
+// pkddem: picks the build of the batched contact law (ssdem_batch.cpp) for this CPU.
+#include "ssdem_batch.h"
+
+#include <cstdlib>
+
+namespace pkddem {
+
+#define PKDDEM_BATCH_ARGS                                                                     \
+  const SsdemTerms &, SsdemBatch &, const SsdemSphereArrays &, const SsdemParams *,          \
+      const SsdemHistory *, double, bool
+void ssdem_batch_eval_generic(PKDDEM_BATCH_ARGS);
+#if PKDDEM_BATCH_X86
+void ssdem_batch_eval_x86_64_v3(PKDDEM_BATCH_ARGS);
+void ssdem_batch_eval_x86_64_v4(PKDDEM_BATCH_ARGS);
+#endif
+
+namespace {
+using BatchFn = void (*)(PKDDEM_BATCH_ARGS);
+
+struct Build {
+  const char *name;
+  BatchFn eval;
+  bool runs_here;
+};
+
+// narrowest first
+std::vector<Build> all_builds()
+{
+  std::vector<Build> builds{{"generic", &ssdem_batch_eval_generic, true}};
+#if PKDDEM_BATCH_X86
+  __builtin_cpu_init();
+  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+      __builtin_cpu_supports("bmi2");
+  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+  builds.push_back({"x86-64-v3", &ssdem_batch_eval_x86_64_v3, v3});
+  builds.push_back({"x86-64-v4", &ssdem_batch_eval_x86_64_v4, v4});
+#endif
+  return builds;
+}
+
+const Build *find_build(const std::string &name)
+{
+  static const std::vector<Build> builds = all_builds();
+  for (const Build &b : builds)
+    if (b.runs_here && name == b.name) return &b;
+  return nullptr;
+}
+
+// the environment's PKDDEM_BATCH_BUILD if this CPU runs it, else the default
+const Build *initial_build()
+{
+  const char *requested = std::getenv("PKDDEM_BATCH_BUILD");
+  if (requested && find_build(requested)) return find_build(requested);
+  for (const char *name : {kSsdemBatchDefaultBuild, "generic"})
+    if (find_build(name)) return find_build(name);
+  return nullptr;
+}
+
+const Build *&current_build()
+{
+  static const Build *build = initial_build();
+  return build;
+}
+}    // namespace
+
+void ssdem_batch_eval(const SsdemTerms &terms, SsdemBatch &batch, const SsdemSphereArrays &spheres,
+                      const SsdemParams *params, const SsdemHistory *history, double dt,
+                      bool update_history)
+{
+  current_build()->eval(terms, batch, spheres, params, history, dt, update_history);
+}
+
+const char *ssdem_batch_build() { return current_build()->name; }
+
+bool use_ssdem_batch_build(const std::string &name)
+{
+  const Build *build = find_build(name);
+  if (build) current_build() = build;
+  return build != nullptr;
+}
+
+std::vector<std::string> ssdem_batch_builds()
+{
+  std::vector<std::string> names;
+  for (const char *name : {"generic", "x86-64-v3", "x86-64-v4"})
+    if (find_build(name)) names.push_back(name);
+  return names;
+}
+
+}    // namespace pkddem

@@ -1,0 +1,214 @@
+// The batched contact law (core/ssdem_batch.h) against the scalar one (ssdem_contact): every
+// build this CPU runs, every variant of terms, both orders of a pair, new and old contacts,
+// sliding and sticking, one type pair and several. They must agree bit for bit: both run the
+// same IEEE operations in the same order, so any difference is a defect (a fused
+// multiply-add, a reassociation, a lane read from the wrong particle or slot).
+#include "core/ssdem_batch.h"
+#include "core/ssdem_contact.h"
+#include "kernel_test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+using namespace pkddem;
+using namespace pkddem::testing;
+
+namespace {
+
+SsdemTerms terms_of(int index)
+{
+  SsdemTerms t;
+  t.damping = index & 1;
+  t.friction = index & 2;
+  t.rolling = index & 4;
+  t.twisting = index & 8;
+  return t;
+}
+
+// Particles in flat arrays, as an engine holds them; contacts between pairs of them.
+struct Scene {
+  int count = 0;
+  std::vector<double> x, v, omega, v_pred, omega_pred, radius, mass;
+  std::vector<SsdemHistory> slots;
+  std::vector<int> first, second, param;
+  std::vector<SsdemParams> table;
+
+  SsdemSphere sphere(int i) const
+  {
+    SsdemSphere s;
+    s.x = Vec3::load(&x[3 * i]);
+    s.v = Vec3::load(&v[3 * i]);
+    s.omega = Vec3::load(&omega[3 * i]);
+    s.v_pred = Vec3::load(&v_pred[3 * i]);
+    s.omega_pred = Vec3::load(&omega_pred[3 * i]);
+    s.radius = radius[i];
+    s.mass = mass[i];
+    return s;
+  }
+  SsdemSphereArrays arrays() const
+  {
+    SsdemSphereArrays a;
+    a.v = v.data();
+    a.omega = omega.data();
+    a.v_pred = v_pred.data();
+    a.omega_pred = omega_pred.data();
+    a.radius = radius.data();
+    a.mass = mass.data();
+    return a;
+  }
+};
+
+// Beads of about 1 mm overlapping by up to 3% of a radius, with a third of the contacts new
+// (empty history) and the rest carrying a spring stretched to various fractions of the
+// Coulomb limit, normals a little turned since the last step, and ages either side of tau.
+Scene make_scene(int contacts, bool several_types, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Scene s;
+  s.table = {params(100, 0.8, 0.6, 0.5, 0.05, 0.05), params(300, 0.5, 0.9, 0.3, 0.1, 0.02)};
+  s.count = 2 * contacts;
+  for (int i = 0; i < s.count; i++) {
+    const double r = 5e-4 * (1.0 + 0.05 * u(rng));
+    Vec3 x{0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+    if (i % 2 == 1) {    // the partner of particle i - 1, overlapping it
+      const Vec3 other = Vec3::load(&s.x[3 * (i - 1)]);
+      Vec3 dir{u(rng), u(rng), u(rng)};
+      dir = (1.0 / norm(dir)) * dir;
+      x = other + (s.radius[i - 1] + r - 1.5e-5 * (1.0 + u(rng))) * dir;
+    }
+    for (double c : {x.x, x.y, x.z}) s.x.push_back(c);
+    for (int k = 0; k < 3; k++) {
+      s.v.push_back(0.01 * u(rng));
+      s.omega.push_back(20.0 * u(rng));
+      s.v_pred.push_back(s.v.back() + 1e-3 * u(rng));
+      s.omega_pred.push_back(s.omega.back() + 2.0 * u(rng));
+    }
+    s.radius.push_back(r);
+    s.mass.push_back(2500.0 * 4.18879 * r * r * r * (1.0 + 0.1 * u(rng)));
+  }
+  for (int k = 0; k < contacts; k++) {
+    // either order: the law's p is the lower index, which is "second" for odd k
+    const bool swap = k % 2 == 1;
+    s.first.push_back(swap ? 2 * k + 1 : 2 * k);
+    s.second.push_back(swap ? 2 * k : 2 * k + 1);
+    s.param.push_back(several_types ? k % 2 : 0);
+    SsdemHistory h;
+    if (k % 3 != 0) {
+      const Vec3 rho = Vec3::load(&s.x[3 * (2 * k + 1)]) - Vec3::load(&s.x[3 * (2 * k)]);
+      Vec3 n = (1.0 / norm(rho)) * rho + Vec3{1e-3 * u(rng), 1e-3 * u(rng), 1e-3 * u(rng)};
+      h.normal = (1.0 / norm(n)) * n;
+      Vec3 t{u(rng), u(rng), u(rng)};
+      t = t - dot(t, h.normal) * h.normal;
+      // from well inside the Coulomb limit to well beyond it
+      h.spring = (1e-5 * (0.1 + 2.0 * (k % 7) / 6.0) / norm(t)) * t;
+      h.age = 2.5e-4 * (0.5 + (k % 5) / 2.0);
+      h.sqrt_reduced_mass = std::sqrt(reduced_mass(s.mass[2 * k], s.mass[2 * k + 1]));
+      h.slipping = k % 4 == 0 ? 1.0 : 0.0;
+    }
+    s.slots.push_back(h);
+  }
+  return s;
+}
+
+void expect_same(const Vec3 &a, const Vec3 &b, const char *what, int k)
+{
+  EXPECT_EQ(a.x, b.x) << what << ", contact " << k;
+  EXPECT_EQ(a.y, b.y) << what << ", contact " << k;
+  EXPECT_EQ(a.z, b.z) << what << ", contact " << k;
+}
+
+// Runs the batch over the scene in blocks (the last one partial) and compares every lane with
+// the scalar law on the same contact.
+void check_against_scalar(const Scene &scene, int terms_index, bool update)
+{
+  const SsdemTerms terms = terms_of(terms_index);
+  const int contacts = static_cast<int>(scene.first.size());
+  SsdemBatch batch;
+  for (int start = 0; start < contacts; start += SsdemBatch::kLanes) {
+    batch.size = 0;
+    const int end = std::min(contacts, start + SsdemBatch::kLanes);
+    for (int k = start; k < end; k++) {
+      const int i = scene.first[k], j = scene.second[k];
+      const Vec3 rho = Vec3::load(&scene.x[3 * j]) - Vec3::load(&scene.x[3 * i]);
+      batch.add(rho, i, j, j < i, scene.param[k], k);
+    }
+    ssdem_batch_eval(terms, batch, scene.arrays(), scene.table.data(), scene.slots.data(), 5e-6,
+                     update);
+    for (int k = start; k < end; k++) {
+      const int lane = k - start;
+      const bool swap = scene.second[k] < scene.first[k];
+      const int p = swap ? scene.second[k] : scene.first[k];
+      const int n = swap ? scene.first[k] : scene.second[k];
+      SsdemHistory h = scene.slots[k];
+      SsdemContact c;
+      ASSERT_TRUE(ssdem_contact_dynamic(terms, scene.table[scene.param[k]], scene.sphere(p),
+                                        scene.sphere(n), h, 5e-6, update, c));
+      expect_same(batch.force_on_first(lane), swap ? -c.force : c.force, "force", k);
+      expect_same(batch.torque_on_first(lane), swap ? c.torque_n : c.torque_p, "torque", k);
+      expect_same(batch.torque_on_second(lane), swap ? c.torque_p : c.torque_n, "torque", k);
+      EXPECT_EQ(batch.overlap[lane], c.overlap) << k;
+      EXPECT_EQ(batch.energy[lane], c.energy) << k;
+      if (terms.history() && update) {
+        const SsdemHistory b = batch.history(lane);
+        expect_same(b.spring, h.spring, "spring", k);
+        expect_same(b.normal, h.normal, "normal", k);
+        EXPECT_EQ(b.age, h.age) << k;
+        EXPECT_EQ(b.slipping, h.slipping) << k;
+        // (variants without rates keep no reduced mass)
+        if (terms.damping || terms.rolling || terms.twisting) {
+          EXPECT_EQ(b.sqrt_reduced_mass, h.sqrt_reduced_mass) << k;
+        }
+      }
+    }
+  }
+}
+
+}    // namespace
+
+TEST(SsdemBatch, EveryBuildAndVariantEqualsTheScalarLawBitForBit)
+{
+  const std::string initial = ssdem_batch_build();
+  const std::vector<std::string> builds = ssdem_batch_builds();
+  ASSERT_FALSE(builds.empty());
+  EXPECT_EQ(builds.front(), "generic");
+  // 100 contacts: three full batches and a partial one
+  const Scene one_type = make_scene(100, false, 11), two_types = make_scene(100, true, 12);
+  for (const std::string &build : builds) {
+    ASSERT_TRUE(use_ssdem_batch_build(build));
+    EXPECT_EQ(build, ssdem_batch_build());
+    for (int index = 0; index < 16; index++) {
+      for (bool update : {true, false}) {
+        SCOPED_TRACE(build + ", terms " + std::to_string(index) + (update ? "" : ", setup"));
+        check_against_scalar(one_type, index, update);
+        check_against_scalar(two_types, index, update);
+      }
+    }
+  }
+  EXPECT_FALSE(use_ssdem_batch_build("no-such-build"));
+  EXPECT_TRUE(use_ssdem_batch_build(initial));
+}
+
+TEST(SsdemBatch, SceneCoversSlidingStickingAndNewContacts)
+{
+  // the comparison above means something only if the scene has each kind of contact
+  const Scene scene = make_scene(100, false, 11);
+  int fresh = 0, sliding = 0, sticking = 0;
+  for (int k = 0; k < 100; k++) {
+    SsdemHistory h = scene.slots[k];
+    SsdemContact c;
+    const int p = std::min(scene.first[k], scene.second[k]);
+    const int n = std::max(scene.first[k], scene.second[k]);
+    const bool old = h.in_contact();
+    ASSERT_TRUE(ssdem_contact_dynamic(terms_of(15), scene.table[0], scene.sphere(p),
+                                      scene.sphere(n), h, 5e-6, true, c));
+    if (!old) fresh++;
+    else if (h.slipping != 0.0) sliding++;
+    else sticking++;
+  }
+  EXPECT_GT(fresh, 10);
+  EXPECT_GT(sliding, 10);
+  EXPECT_GT(sticking, 10);
+}
