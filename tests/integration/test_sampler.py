@@ -16,9 +16,16 @@ import pkdtest
 SAMPLER = pkdtest.ROOT / "examples" / "sampler"
 WORK = pkdtest.WORK / "sampler"
 OVERLAP_LIMIT = 0.05      # the decks' overlap/warn, and the bound stated in the README
-# seed-to-seed scatter (standard deviation) of the ejected mass, 5 mm beds, 20 ms, measured over
-# three beds in examples/sampler/README.md; the ordering is tested to within 2 sigma of it
-SCATTER = 1.2e-3          # kg
+# seed-to-seed scatter (standard deviation) of the ejected mass, 5 mm beds, 20 ms, pooled over
+# the six beds per shape of examples/sampler/README.md
+SCATTER = 1.55e-3         # kg
+# The shape ordering is a property of the mean over beds: a single bed can reverse it (the
+# README's seed 777), and any change in round-off (another compiler, another order of summing
+# the contact forces) gives another packing, as another seed does. So it is tested on the mean
+# of the README's three beds, whose difference between two shapes scatters by
+# SCATTER * sqrt(2 / 3) = 1.3 g, to within 2 of that.
+ORDER_SEEDS = (4821, 1234, 777)
+ORDER_TOL = 2 * SCATTER * (2 / len(ORDER_SEEDS)) ** 0.5
 
 
 def deck(name, **variables):
@@ -49,10 +56,13 @@ def target(**variables):
 
 
 @functools.lru_cache(maxsize=None)
-def impact(shape, gscale=1.0):
-    target()
-    label = f"impact_{shape}_g{gscale}"
-    return run("in.impact", label, shape=shape, gscale=gscale, tend=0.02, tag=label)
+def impact(shape, gscale=1.0, seed=4821):
+    if seed == 4821:
+        target()    # (the deck's default seed: the bed the other cases use)
+    else:
+        target(seed=seed)
+    label = f"impact_{shape}_g{gscale}" + ("" if seed == 4821 else f"_s{seed}")
+    return run("in.impact", label, shape=shape, gscale=gscale, tend=0.02, tag=label, seed=seed)
 
 
 def max_overlap(path):
@@ -118,10 +128,14 @@ def sphere_impact_conserves_mass_and_momentum():
 
 
 def cone_ejects_no_less_than_disk_and_sphere():
-    ej = {s: impact(s)["mass_ejected"] for s in ("cone60", "disk", "sphere")}
+    shapes = ("cone60", "disk", "sphere")
+    ej = {s: [impact(s, seed=seed)["mass_ejected"] for seed in ORDER_SEEDS] for s in shapes}
+    mean = {s: sum(v) / len(v) for s, v in ej.items()}
     for other in ("disk", "sphere"):
-        assert ej["cone60"] > ej[other] - 2 * SCATTER, (ej, SCATTER)
-    return ", ".join(f"{s} {m * 1000:.2f} g" for s, m in ej.items())
+        assert mean["cone60"] > mean[other] - ORDER_TOL, (ej, ORDER_TOL)
+    return "mean of beds " + ", ".join(map(str, ORDER_SEEDS)) + ": " + ", ".join(
+        f"{s} {mean[s] * 1000:.2f} g ({' '.join(f'{m * 1000:.1f}' for m in ej[s])})"
+        for s in shapes)
 
 
 def microgravity_ejects_more():
