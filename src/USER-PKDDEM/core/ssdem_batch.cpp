@@ -83,7 +83,7 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
   const double *slots = reinterpret_cast<const double *>(history);
 #pragma GCC ivdep
   for (int k = 0; k < size; k++) {
-    const bool swap = b.second_is_p[k] != 0.0;
+    const bool swap = b.second_is_p[k] != 0;
     const SsdemSphere s1 = spheres.sphere<kRates>(b.first[k]);
     const SsdemSphere s2 = spheres.sphere<kRates>(b.second[k]);
     const SsdemSphere p = select(swap, s2, s1), n = select(swap, s1, s2);

@@ -63,7 +63,7 @@ struct SsdemBatch {
   // type pair's index into the parameter table, the contact's history slot
   alignas(64) double rho[3][kLanes];
   alignas(64) int first[kLanes], second[kLanes];
-  alignas(64) double second_is_p[kLanes];
+  alignas(64) int second_is_p[kLanes];
   alignas(64) int param[kLanes], slot[kLanes];
   // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
   // contact the one it starts with
@@ -83,7 +83,7 @@ struct SsdemBatch {
     set_lane(rho, k, rho_12);
     first[k] = i1;
     second[k] = i2;
-    second_is_p[k] = second_p;
+    second_is_p[k] = second_p ? 1 : 0;
     param[k] = param_index;
     slot[k] = history_slot;
   }
