@@ -83,11 +83,7 @@ template <bool D, bool F, bool R, bool T> double ns_per_contact_batched(const Ss
   arrays.omega = arrays.omega_pred = omega.data();
   arrays.radius = radius.data();
   arrays.mass = mass.data();
-  SsdemTerms terms;
-  terms.damping = D;
-  terms.friction = F;
-  terms.rolling = R;
-  terms.twisting = T;
+  const SsdemTerms terms = SsdemTerms::from_index(D | F << 1 | R << 2 | T << 3);
   static SsdemBatch batch;
   const int reps = 2000;
   double checksum = 0.0;

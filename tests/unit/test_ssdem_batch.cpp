@@ -17,16 +17,6 @@ using namespace pkddem::testing;
 
 namespace {
 
-SsdemTerms terms_of(int index)
-{
-  SsdemTerms t;
-  t.damping = index & 1;
-  t.friction = index & 2;
-  t.rolling = index & 4;
-  t.twisting = index & 8;
-  return t;
-}
-
 // Particles in flat arrays, as an engine holds them; contacts between pairs of them.
 struct Scene {
   int count = 0;
@@ -124,7 +114,7 @@ void expect_same(const Vec3 &a, const Vec3 &b, const char *what, int k)
 // the scalar law on the same contact.
 void check_against_scalar(const Scene &scene, int terms_index, bool update)
 {
-  const SsdemTerms terms = terms_of(terms_index);
+  const SsdemTerms terms = SsdemTerms::from_index(terms_index);
   const int contacts = static_cast<int>(scene.first.size());
   SsdemBatch batch;
   for (int start = 0; start < contacts; start += SsdemBatch::kLanes) {
@@ -202,7 +192,7 @@ TEST(SsdemBatch, SceneCoversSlidingStickingAndNewContacts)
     const int p = std::min(scene.first[k], scene.second[k]);
     const int n = std::max(scene.first[k], scene.second[k]);
     const bool old = h.in_contact();
-    ASSERT_TRUE(ssdem_contact_dynamic(terms_of(15), scene.table[0], scene.sphere(p),
+    ASSERT_TRUE(ssdem_contact_dynamic(SsdemTerms::from_index(15), scene.table[0], scene.sphere(p),
                                       scene.sphere(n), h, 5e-6, true, c));
     if (!old) fresh++;
     else if (h.slipping != 0.0) sliding++;

@@ -163,11 +163,7 @@ TEST(SsdemContact, VariantsWithoutATermEqualTheTermAtZero)
   const auto p = sphere({0.1, -0.2, 0}, 1.0, 1.3, {0.2, 0.1, -0.3}, {1, -2, 0.5});
   const auto n = sphere({1.2, 0.9, 0.5}, 0.8, 0.7, {-0.1, 0.4, 0.2}, {-0.3, 0.7, 2});
   for (int mask = 0; mask < 16; mask++) {
-    SsdemTerms t;
-    t.damping = mask & 1;
-    t.friction = mask & 2;
-    t.rolling = mask & 4;
-    t.twisting = mask & 8;
+    const SsdemTerms t = SsdemTerms::from_index(mask);
     const auto prm = params(5e3, t.damping ? 0.6 : 1.0, t.damping ? 0.4 : 1.0,
                             t.friction ? 0.5 : 0.0, t.rolling ? 0.1 : 0.0, t.twisting ? 0.1 : 0.0);
     SsdemHistory h1, h2;
@@ -305,11 +301,7 @@ TEST(SsdemContact, TouchingWithZeroOverlapByRoundingIsFinite)
   ASSERT_TRUE(norm2(x) < radsum * radsum && radsum - std::sqrt(norm2(x)) == 0.0);
   const double m = 1.6e-4;
   for (int index = 0; index < 16; index++) {
-    SsdemTerms t;
-    t.damping = index & 1;
-    t.friction = index & 2;
-    t.rolling = index & 4;
-    t.twisting = index & 8;
+    const SsdemTerms t = SsdemTerms::from_index(index);
     // closing or opening over the last drift, and over the next (the predicted velocity)
     for (const auto &[vn, vn_next] : {std::pair{-1e-3, -1e-3}, {-1e-3, 1e-3}, {1e-3, 1e-3},
                                       {1e-3, -1e-3}}) {

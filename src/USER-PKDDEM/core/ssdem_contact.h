@@ -64,6 +64,15 @@ struct SsdemTerms {
   bool twisting = false;     // mut > 0
   bool history() const { return friction || rolling || twisting; }
   int index() const { return damping | friction << 1 | rolling << 2 | twisting << 3; }
+  static SsdemTerms from_index(int index)    // the inverse of index()
+  {
+    SsdemTerms t;
+    t.damping = index & 1;
+    t.friction = index & 2;
+    t.rolling = index & 4;
+    t.twisting = index & 8;
+    return t;
+  }
 };
 
 // v, omega: the leapfrog's half-step velocities, which advance the tangential spring.
