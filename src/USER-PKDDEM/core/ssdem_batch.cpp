@@ -29,18 +29,6 @@ static_assert(sizeof(SsdemParams) == kParamsSize * sizeof(double) &&
                   std::is_standard_layout_v<SsdemParams>,
               "SsdemParams must be its doubles, in order");
 
-PKDDEM_HOT_INLINE SsdemHistory history_at(const double *slots, int slot)
-{
-  const int o = SsdemHistory::size * slot;
-  SsdemHistory h;
-  h.spring = {slots[o], slots[o + 1], slots[o + 2]};
-  h.normal = {slots[o + 3], slots[o + 4], slots[o + 5]};
-  h.age = slots[o + 6];
-  h.sqrt_reduced_mass = slots[o + 7];
-  h.slipping = slots[o + 8];
-  return h;
-}
-
 PKDDEM_HOT_INLINE SsdemParams params_at(const double *table, int index)
 {
   const int o = kParamsSize * index;
@@ -89,7 +77,8 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
     const SsdemSphere p = select(swap, s2, s1), n = select(swap, s1, s2);
     const Vec3 rho_12 = lane(b.rho, k);
     const Vec3 rho = select(swap, -rho_12, rho_12);
-    SsdemHistory h = kHistory ? history_at(slots, b.slot[k]) : SsdemHistory();
+    SsdemHistory h =
+        kHistory ? SsdemHistory::unpack(slots, SsdemHistory::size * b.slot[k]) : SsdemHistory();
     SsdemFrame f = sphere_frame<D, F, R, T>(p, n, rho, norm2(rho), h);
     if constexpr (kRates && kHistory) {
       // from start_masses: the masses are not read here, nor a root taken per lane

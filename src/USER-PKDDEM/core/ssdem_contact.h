@@ -102,14 +102,16 @@ struct SsdemHistory {
     buf[7] = sqrt_reduced_mass;
     buf[8] = slipping;
   }
-  static SsdemHistory unpack(const double *buf)
+  // the values at buf[at], ... (indexed, not through a pointer to them: the form a vectorised
+  // loop over contacts, ssdem_batch.cpp, turns into gathers)
+  static SsdemHistory unpack(const double *buf, int at = 0)
   {
     SsdemHistory h;
-    h.spring = Vec3::load(buf);
-    h.normal = Vec3::load(buf + 3);
-    h.age = buf[6];
-    h.sqrt_reduced_mass = buf[7];
-    h.slipping = buf[8];
+    h.spring = {buf[at], buf[at + 1], buf[at + 2]};
+    h.normal = {buf[at + 3], buf[at + 4], buf[at + 5]};
+    h.age = buf[at + 6];
+    h.sqrt_reduced_mass = buf[at + 7];
+    h.slipping = buf[at + 8];
     return h;
   }
   bool in_contact() const { return !is_zero(normal); }
