@@ -24,17 +24,21 @@ function(pkddem_add_core target src)
   # The batched contact law also keeps loads out of conditional blocks (-fno-tree-sink): a
   # load sunk under a select would need a masked gather, which AVX2 lacks.
   set(vector_options -fno-math-errno -fno-trapping-math -fopenmp-simd)
-  set(batch_options ${vector_options} -ffp-contract=off -fno-tree-sink)
+  set(batch_options ${vector_options} -ffp-contract=off)
+  set(gather_options "")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")    # (GCC's own options)
+    list(APPEND batch_options -fno-tree-sink)
+    # GCC's generic tuning emulates gathers with scalar loads (for CPUs whose microcode makes
+    # them slow); the law reads its spheres by index, for which the gather instructions are
+    # about 10% faster on the CPUs measured (docs/bench_ssdem.md).
+    set(gather_options -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
+  endif()
   set_source_files_properties(${core}/gravity_tree.cpp ${core}/gravity_ewald.cpp
     PROPERTIES COMPILE_OPTIONS "${vector_options}")
   set_source_files_properties(${core}/ssdem_batch.cpp PROPERTIES COMPILE_OPTIONS "${batch_options}")
   # The batched contact law once more for each wider x86 instruction set; the dispatcher picks
   # the widest this CPU runs.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-    # GCC's generic tuning emulates gathers with scalar loads (for CPUs whose microcode makes
-    # them slow); the law reads its spheres by index, for which the gather instructions are
-    # about 10% faster on the CPUs measured (docs/bench_ssdem.md).
-    set(gather_options -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
     foreach(isa x86-64-v3 x86-64-v4)
       string(REPLACE "-" "_" isa_name ${isa})
       add_library(${target}_batch_${isa_name} OBJECT ${core}/ssdem_batch.cpp)

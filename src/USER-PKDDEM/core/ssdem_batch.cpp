@@ -15,6 +15,12 @@
 #define PKDDEM_CAT(a, b) PKDDEM_CAT_(a, b)
 #define PKDDEM_BATCH_EVAL PKDDEM_CAT(ssdem_batch_eval_, PKDDEM_BATCH_ISA)
 
+#if defined(__GNUC__) && !defined(__clang__)
+#define PKDDEM_SCALAR_LOOP __attribute__((optimize("no-tree-vectorize")))
+#else
+#define PKDDEM_SCALAR_LOOP
+#endif
+
 namespace pkddem {
 
 namespace {
@@ -99,9 +105,8 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
 // sqrt_mu_in: the history's root of the reduced mass, or that of a contact's first step. A
 // scalar loop: vectorised, it would take the root for every lane, where only new contacts
 // (a few) need one.
-__attribute__((optimize("no-tree-vectorize"))) void start_masses(SsdemBatch &b,
-                                                                 const SsdemSphereArrays &a,
-                                                                 const SsdemHistory *history)
+PKDDEM_SCALAR_LOOP void start_masses(SsdemBatch &b, const SsdemSphereArrays &a,
+                                     const SsdemHistory *history)
 {
   for (int k = 0; k < b.size; k++) {
     const double stored = history[b.slot[k]].sqrt_reduced_mass;
