@@ -272,6 +272,15 @@ void PairSSDEM::init_style()
   slots_built_at = -1;
   overlap_warnings = 0;
   worst_warned_overlap = overlap_warn / 1.25;
+
+  // which build of the block loop runs (they agree bit for bit; docs/pair_ssdem.md), once
+  if (!build_reported && comm->me == 0) {
+    const std::string msg = std::string("Pair style ssdem: contact blocks run the ") +
+        pkddem::ssdem_batch_build() + " build\n";
+    if (screen) fputs(msg.c_str(), screen);
+    if (logfile) fputs(msg.c_str(), logfile);
+  }
+  build_reported = true;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -113,6 +113,7 @@ class PairSSDEM : public Pair {
 
   // the contact loop's block of overlapping pairs (first: the owned atom)
   std::unique_ptr<pkddem::SsdemBatch> batch;
+  bool build_reported = false;
 
   // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
   FixSsdemState *fix_state;

@@ -18,6 +18,8 @@ sum(m x x v) unchanged since v x v = 0. What remains is floating-point round-off
 """
 
 import math
+import os
+import re
 
 import numpy as np
 
@@ -164,6 +166,34 @@ def case_two_ranks_newton_off():
                               "2 ranks, newton off")
 
 
+def case_every_batch_build_gives_the_same_trajectory():
+    """The contact loop's builds (generic, x86-64-v3, x86-64-v4: docs/pair_ssdem.md) run the
+    same IEEE operations in the same order, so the whole 4000-step collapse, with every term of
+    the law, must come out bit for bit the same in each build this CPU runs (the log says which
+    ran; a build the CPU lacks is skipped)."""
+    runs = {}
+    saved = os.environ.get("PKDDEM_BATCH_BUILD")
+    try:
+        for build in ("generic", "x86-64-v3", "x86-64-v4"):
+            os.environ["PKDDEM_BATCH_BUILD"] = build
+            frames = run_cluster(f"conservation_build_{build}")
+            log = (pkdtest.WORK / f"conservation_build_{build}" / "log.lammps").read_text()
+            ran = re.search(r"contact blocks run the (\S+) build", log)
+            assert ran, "the log does not say which build ran"
+            if ran.group(1) == build:
+                runs[build] = frames[-1][1]
+    finally:
+        if saved is None:
+            os.environ.pop("PKDDEM_BATCH_BUILD", None)
+        else:
+            os.environ["PKDDEM_BATCH_BUILD"] = saved
+    assert "generic" in runs, "the generic build did not run"
+    for build, rows in runs.items():
+        assert np.array_equal(rows, runs["generic"]), \
+            f"{build} differs from generic by {np.max(np.abs(rows - runs['generic'])):.3g}"
+    return f"identical final states from {', '.join(runs)}"
+
+
 def case_rolling_twisting_acted():
     """The same cluster with mur = mut = 0 must end differently: proof that the rolling and
     twisting couples (active only on contacts older than tau) were exercised above."""
@@ -179,4 +209,4 @@ def case_rolling_twisting_acted():
 
 if __name__ == "__main__":
     pkdtest.main([case_one_rank, case_two_ranks, case_two_ranks_newton_off,
-                  case_rolling_twisting_acted])
+                  case_every_batch_build_gives_the_same_trajectory, case_rolling_twisting_acted])
