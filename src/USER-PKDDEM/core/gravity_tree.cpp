@@ -471,8 +471,10 @@ Vec3 GravityTree::shift_vector(int s) const
 }
 
 namespace {
+// what the partition moves: the position and where the rest is (32 bytes, not 48 with the
+// mass and softening: the partition's swaps are most of the build)
 struct BuildParticle {
-  double x[3], m, eps;
+  double x[3];
   int index;
 };
 }    // namespace
@@ -494,15 +496,16 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
         p[i].x[d] = lo[d] + u;
       }
     }
-    p[i].m = m[i];
-    p[i].eps = opt_.softening == GravitySoftening::none ? 0.0 : (eps ? eps[i] : opt_.eps);
     p[i].index = i;
   }
+  auto eps_of = [&](int i) {
+    return opt_.softening == GravitySoftening::none ? 0.0 : (eps ? eps[i] : opt_.eps);
+  };
   nodes_.clear();
   groups_.clear();
   moments_.clear();
   eps_max_ = 0.0;
-  for (const auto &q : p) eps_max_ = std::max(eps_max_, q.eps);
+  for (int i = 0; i < n; i++) eps_max_ = std::max(eps_max_, eps_of(i));
 
   // Top-down build over the particle array, partitioning it in place; a node's children are
   // built after it, and its moments once they are done.
@@ -576,12 +579,13 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
   perm_.resize(n);
   for (auto *v : {&x_, &y_, &z_, &m_, &eps_}) v->resize(n);
   for (int k = 0; k < n; k++) {
-    perm_[k] = p[k].index;
+    const int i = p[k].index;
+    perm_[k] = i;
     x_[k] = p[k].x[0];
     y_[k] = p[k].x[1];
     z_[k] = p[k].x[2];
-    m_[k] = p[k].m;
-    eps_[k] = p[k].eps;
+    m_[k] = m[i];
+    eps_[k] = eps_of(i);
   }
   // units of the float cell-particle kernel: powers of two near 1 / (tree size), 1 / (mass)
   float_sl_ = float_sm_ = 1.0;
