@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # First README command: install, build, and run the main example: the hopper discharging
-# through five hole sizes, fitted to the Beverloo law (about 4 minutes on 2 cores).
+# through five hole sizes, fitted to the Beverloo law (2-4 minutes on 2 cores).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/scripts/bootstrap.sh"
