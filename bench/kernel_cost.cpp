@@ -79,8 +79,8 @@ template <bool D, bool F, bool R, bool T> double ns_per_contact_batched(const Ss
     }
   }
   SsdemSphereArrays arrays;
-  arrays.v = arrays.v_pred = v.data();
-  arrays.omega = arrays.omega_pred = omega.data();
+  arrays.v = arrays.v_end = v.data();    // (v_end = v: the prediction is v itself, as above)
+  arrays.omega = arrays.omega_end = omega.data();
   arrays.radius = radius.data();
   arrays.mass = mass.data();
   const SsdemTerms terms = SsdemTerms::from_index(D | F << 1 | R << 2 | T << 3);

@@ -19,7 +19,7 @@ using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), drift(nullptr),
-    predicted(nullptr), end_step(nullptr), comm_drift(false)
+    end_vel{nullptr, nullptr}, latest(0), comm_drift(false)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
@@ -34,7 +34,7 @@ FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
   maxexchange_dynamic = 1;
   maxexchange = 3 * NV + 1;
 #endif
-  comm_forward = 2 * NV;    // at most drift and predicted
+  comm_forward = 2 * NV;    // at most drift and end_before()
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
   atom->add_callback(pkdcompat::ATOM_GROW);
@@ -46,8 +46,8 @@ FixSsdemState::~FixSsdemState()
   atom->delete_callback(id, pkdcompat::ATOM_GROW);
   atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   memory->destroy(drift);
-  memory->destroy(predicted);
-  memory->destroy(end_step);
+  memory->destroy(end_vel[0]);
+  memory->destroy(end_vel[1]);
 }
 
 int FixSsdemState::setmask()
@@ -108,12 +108,13 @@ void FixSsdemState::post_run() { save_history(); }
 #endif
 
 /* ----------------------------------------------------------------------
-   velocity prediction. end_of_step records v(t). pre_force, with v = v(t+h/2), takes it as
-   the drift velocity and predicts v(t+h) = v(t+h/2) + (h/2) a(t) = 2 v(t+h/2) - v(t).
+   velocity prediction. end_of_step records v(t) as end_latest() (the older record becomes
+   end_before()). pre_force, with v = v(t+h/2), keeps it as the drift velocity; the forces
+   predict v(t+h) = v(t+h/2) + (h/2) a(t) = 2 v(t+h/2) - v(t) from v and end_latest().
    Setup: an atom whose velocity is still the one recorded at the end of the last step (a
-   run break, or read_restart) gets the last step's drift and predicted velocities back, so
-   that the setup forces are the last step's; any other atom (a first run, velocities set
-   between runs) takes its velocity as it is for both.
+   run break, or read_restart) has the last step's drift velocity and end_before(), from
+   which the setup forces are the last step's; any other atom (a first run, velocities set
+   between runs) takes its velocity as it is for both, so that its prediction is v itself.
 ------------------------------------------------------------------------- */
 
 void FixSsdemState::copy_velocity(const double *v, const double *omega, double *to)
@@ -126,62 +127,55 @@ void FixSsdemState::copy_velocity(const double *v, const double *omega, double *
 
 // The per-step loops run over the arrays' contiguous storage (restrict: no reloads after
 // each store).
-void FixSsdemState::record_end_velocities()
+static void copy_velocities(int n, const double *__restrict v, const double *__restrict omega,
+                            double *__restrict to)
 {
-  const int n = atom->nlocal;
-  if (n == 0) return;
-  const double *__restrict v = atom->v[0];
-  const double *__restrict omega = atom->omega[0];
-  double *__restrict end = end_step[0];
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < 3; k++) {
-      end[NV * i + k] = v[3 * i + k];
-      end[NV * i + 3 + k] = omega[3 * i + k];
+      to[FixSsdemState::NV * i + k] = v[3 * i + k];
+      to[FixSsdemState::NV * i + 3 + k] = omega[3 * i + k];
     }
   }
+}
+
+// into the older record, which becomes the latest
+void FixSsdemState::record_end_velocities()
+{
+  latest = 1 - latest;
+  if (atom->nlocal > 0)
+    copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], end_latest()[0]);
 }
 
 void FixSsdemState::setup_pre_force(int)
 {
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
+  double **end = end_latest(), **before = end_before();
   for (int i = 0; i < atom->nlocal; i++) {
-    const bool continues = std::equal(v[i], v[i] + 3, end_step[i]) &&
-        std::equal(omega[i], omega[i] + 3, end_step[i] + 3);
+    const bool continues = std::equal(v[i], v[i] + 3, end[i]) &&
+        std::equal(omega[i], omega[i] + 3, end[i] + 3);
     if (!continues) {
       copy_velocity(v[i], omega[i], drift[i]);
-      copy_velocity(v[i], omega[i], predicted[i]);
+      copy_velocity(v[i], omega[i], before[i]);
     }
   }
   comm_drift = true;
   pkdcompat::forward_comm(comm, this, 2 * NV);
 }
 
+// the end of the setup: v is this step's end for every atom (for a continuing one it already
+// was: no swap, end_before() stays the last step's)
 void FixSsdemState::setup(int)
 {
-  if (predicts()) record_end_velocities();
+  if (predicts() && atom->nlocal > 0)
+    copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], end_latest()[0]);
 }
 
 void FixSsdemState::pre_force(int)
 {
   if (!predicts()) return;
-  const int n = atom->nlocal;
-  if (n > 0) {
-    const double *__restrict v = atom->v[0];
-    const double *__restrict omega = atom->omega[0];
-    const double *__restrict end = end_step[0];
-    double *__restrict last_drift = drift[0];
-    double *__restrict pred = predicted[0];
-    for (int i = 0; i < n; i++) {
-      for (int k = 0; k < 3; k++) {
-        // kept for a later setup only: this step's forces read the drift velocities from v
-        last_drift[NV * i + k] = v[3 * i + k];
-        last_drift[NV * i + 3 + k] = omega[3 * i + k];
-        pred[NV * i + k] = 2.0 * v[3 * i + k] - end[NV * i + k];
-        pred[NV * i + 3 + k] = 2.0 * omega[3 * i + k] - end[NV * i + 3 + k];
-      }
-    }
-  }
+  // kept for a later setup only: this step's forces read the drift velocities from atom->v
+  if (atom->nlocal > 0) copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], drift[0]);
   comm_drift = false;
   pkdcompat::forward_comm(comm, this, NV);
 }
@@ -197,9 +191,12 @@ int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
   double *b = buf;
   for (int k = 0; k < n; k++) {
     const int i = list[k];
-    if (comm_drift)
+    if (comm_drift) {
       for (int c = 0; c < NV; c++) *b++ = drift[i][c];
-    for (int c = 0; c < NV; c++) *b++ = predicted[i][c];
+      for (int c = 0; c < NV; c++) *b++ = end_before()[i][c];
+    } else {
+      for (int c = 0; c < NV; c++) *b++ = end_latest()[i][c];
+    }
   }
   return static_cast<int>(b - buf);
 }
@@ -208,9 +205,12 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
 {
   const double *b = buf;
   for (int i = first; i < first + n; i++) {
-    if (comm_drift)
+    if (comm_drift) {
       for (int c = 0; c < NV; c++) drift[i][c] = *b++;
-    for (int c = 0; c < NV; c++) predicted[i][c] = *b++;
+      for (int c = 0; c < NV; c++) end_before()[i][c] = *b++;
+    } else {
+      for (int c = 0; c < NV; c++) end_latest()[i][c] = *b++;
+    }
   }
 }
 
@@ -227,14 +227,14 @@ void FixSsdemState::grow_arrays(int nmax)
 {
   store.resize(nmax);
   memory->grow(drift, nmax, NV, "ssdem:drift");
-  memory->grow(predicted, nmax, NV, "ssdem:predicted");
-  memory->grow(end_step, nmax, NV, "ssdem:end_step");
+  memory->grow(end_vel[0], nmax, NV, "ssdem:end_vel0");
+  memory->grow(end_vel[1], nmax, NV, "ssdem:end_vel1");
 }
 
 void FixSsdemState::copy_arrays(int i, int j, int)
 {
   store.copy(i, j);
-  for (double **a : {drift, predicted, end_step}) std::copy(a[i], a[i] + NV, a[j]);
+  for (double **a : {drift, end_vel[0], end_vel[1]}) std::copy(a[i], a[i] + NV, a[j]);
 }
 
 // a new atom: no contacts, and no velocity recorded (NaN equals no velocity, so the next
@@ -242,19 +242,21 @@ void FixSsdemState::copy_arrays(int i, int j, int)
 void FixSsdemState::set_arrays(int i)
 {
   store.clear(i);
-  for (double **a : {drift, predicted, end_step})
+  for (double **a : {drift, end_vel[0], end_vel[1]})
     std::fill(a[i], a[i] + NV, std::numeric_limits<double>::quiet_NaN());
 }
 
+// in the order drift, end_before(), end_latest(), whichever array holds which (the role is
+// the same on every rank, and a restart starts with latest = 0)
 int FixSsdemState::pack_velocities(int i, double *buf) const
 {
-  for (double **a : {drift, predicted, end_step}) buf = std::copy(a[i], a[i] + NV, buf);
+  for (double **a : {drift, end_before(), end_latest()}) buf = std::copy(a[i], a[i] + NV, buf);
   return 3 * NV;
 }
 
 int FixSsdemState::unpack_velocities(int i, const double *buf)
 {
-  for (double **a : {drift, predicted, end_step}) {
+  for (double **a : {drift, end_before(), end_latest()}) {
     std::copy(buf, buf + NV, a[i]);
     buf += NV;
   }

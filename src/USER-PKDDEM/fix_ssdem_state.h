@@ -1,7 +1,7 @@
 /* pkddem: internal fix holding pair_style ssdem's per-atom state, so that it travels with the
    atoms through neighbor rebuilds, migration between ranks and restart files:
    - the contact history (core/contact_history_store.h);
-   - the velocities of the last force evaluation and of the end of the last step, from which
+   - the velocities of the last force evaluation and of the ends of the last two steps, from which
      S12's predicted velocities at the force's time are made for the dashpots, and with which
      a new run's setup (after a run break or read_restart) repeats the last step's forces.
    For LAMMPS and LIGGGHTS 3.8 (PKDDEM_LIGGGHTS, see engine_compat.h). */
@@ -22,9 +22,11 @@ class FixSsdemState : public Fix {
   static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
 
   // Per-atom velocity records (v then omega, 6 values each), for owned and ghost atoms:
-  // `drift`, the drift velocities v(t-h/2) the last force evaluation used; `predicted`, its
-  // predictions of v(t); `end_step`, v(t) as the step ended. Separate arrays, so that the
-  // contact loop, which reads only `predicted`, streams through 48 bytes per atom.
+  // `drift`, the drift velocities the last force evaluation used, and the velocities at the
+  // end of the last two steps, end_latest() and end_before(). A force evaluation predicts
+  // v(t+h) = 2 v(t+h/2) - v(t) from the drift velocity v(t+h/2) (atom->v) and end_latest();
+  // a run's setup repeats the last evaluation from drift and end_before(). The two end
+  // records swap roles at each step's end: one copy per step, none for the prediction.
   static constexpr int NV = 6;
 
   FixSsdemState(class LAMMPS *, int, char **);
@@ -80,7 +82,9 @@ class FixSsdemState : public Fix {
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
   pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
-  double **drift, **predicted, **end_step;
+  double **drift;
+  double **end_latest() const { return end_vel[latest]; }
+  double **end_before() const { return end_vel[1 - latest]; }
 
  private:
   bool keeps_history() const;
@@ -89,7 +93,9 @@ class FixSsdemState : public Fix {
   void record_end_velocities();
   int pack_velocities(int, double *) const;
   int unpack_velocities(int, const double *);
-  bool comm_drift;    // forward_comm() sends drift and predicted, else predicted only
+  double **end_vel[2];
+  int latest;         // which of end_vel is the last step's end (the same on every rank)
+  bool comm_drift;    // forward_comm() sends drift and end_before(), else end_latest() only
   static void copy_velocity(const double *v, const double *omega, double *to);
 };
 

@@ -183,7 +183,7 @@ void FixWallPkd::post_force(int)
 
 void FixWallPkd::contacts(bool advance)
 {
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **x = atom->x;
   double **f = atom->f, **torque = atom->torque;
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
@@ -212,17 +212,8 @@ void FixWallPkd::contacts(bool advance)
                    "pair ssdem's overlap/error {}; reduce the timestep or stiffen the wall",
                    atom->tag[i], w + 1, touch.overlap / radius[i], fatal);
 
-      SsdemSphere s;
-      s.x = centre;
-      // at a run's setup, the drift velocities of the last step (as pair ssdem does)
-      const double *drift = pair->setup_drift_velocity(i);
-      s.v = Vec3::load(drift ? drift : v[i]);
-      s.omega = Vec3::load(drift ? drift + 3 : omega[i]);
-      const double *pred = pair->predicted_velocity(i);
-      s.v_pred = pred ? Vec3::load(pred) : s.v;
-      s.omega_pred = pred ? Vec3::load(pred + 3) : s.omega;
-      s.radius = radius[i];
-      s.mass = pair->contact_mass_of(i);
+      // as pair ssdem sees it (at a run's setup, the last step's velocities)
+      const SsdemSphere s = pair->sphere_now(i);
 
       SsdemHistory h = SsdemHistory::unpack(slot);
       SsdemContact c;

@@ -292,20 +292,22 @@ double PairSSDEM::init_one(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
-// Where the contact law reads each atom's state: flat pointers into LAMMPS's per-atom arrays.
-// Rates: with the predicted velocities the dashpots and rolling/twisting need. A run's setup
-// repeats the last step's forces, and so reads the last step's drift velocities from the
-// state fix instead of v (last_drift).
-template <bool Rates> pkddem::SsdemSphereArrays PairSSDEM::sphere_arrays(bool last_drift) const
+// Where the contact law reads each atom's state: flat pointers into LAMMPS's per-atom arrays
+// and the state fix's. Rates: with the end-of-step velocities from which the dashpots' and
+// rolling/twisting's velocities are predicted. A force evaluation reads v and the latest
+// end-of-step record; one that repeats the last step's (a run's setup, single() between
+// steps) reads the drift velocities it used (drift) and the record before (before).
+template <bool Rates>
+pkddem::SsdemSphereArrays PairSSDEM::sphere_arrays(bool drift, bool before) const
 {
   pkddem::SsdemSphereArrays a;
   a.v = flat(atom->v);
   a.omega = flat(atom->omega);
   if (Rates) {
-    a.v_pred = flat(fix_state->predicted);
-    a.omega_pred = a.v_pred ? a.v_pred + 3 : nullptr;
-    a.pred_stride = FixSsdemState::NV;
-    if (last_drift) {
+    a.v_end = flat(before ? fix_state->end_before() : fix_state->end_latest());
+    a.omega_end = a.v_end ? a.v_end + 3 : nullptr;
+    a.end_stride = FixSsdemState::NV;
+    if (drift) {
       a.v = flat(fix_state->drift);
       a.omega = a.v ? a.v + 3 : nullptr;
       a.v_stride = FixSsdemState::NV;
@@ -350,26 +352,26 @@ void PairSSDEM::unpack_forward_comm(int n, int first, double *buf)
 }
 #endif
 
-const double *PairSSDEM::predicted_velocity(int i) const
+// The state of atom i at this force evaluation, for fix wall/pkd's contacts.
+SsdemSphere PairSSDEM::sphere_now(int i) const
 {
-  return terms_need_prediction() && fix_state ? fix_state->predicted[i] : nullptr;
-}
-
-const double *PairSSDEM::setup_drift_velocity(int i) const
-{
-  return terms_need_prediction() && fix_state && update->setupflag ? fix_state->drift[i] : nullptr;
+  const bool setup = update->setupflag;
+  SsdemSphere s = terms_need_prediction() ? sphere_arrays<true>(setup, setup).sphere<true>(i)
+                                          : sphere_arrays<false>(false, false).sphere<false>(i);
+  s.x = Vec3::load(atom->x[i]);
+  return s;
 }
 
 // The state the last force evaluation saw, for single() between steps: by then an owned
 // atom's velocity is already v(t), so its drift velocity comes from the state fix; a ghost's is
-// still the one communicated before the forces.
+// still the one communicated before the forces. Both predict from the record before the latest.
 SsdemSphere PairSSDEM::sphere(int i) const
 {
   SsdemSphere s;
   if (!terms_need_prediction())
-    s = sphere_arrays<false>(false).sphere<false>(i);
+    s = sphere_arrays<false>(false, false).sphere<false>(i);
   else
-    s = sphere_arrays<true>(update->setupflag || i < atom->nlocal).sphere<true>(i);
+    s = sphere_arrays<true>(update->setupflag || i < atom->nlocal, true).sphere<true>(i);
   s.x = Vec3::load(atom->x[i]);
   return s;
 }
@@ -416,7 +418,7 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
   const tagint *tag = atom->tag;
   const int *type = atom->type;
   const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
-  const pkddem::SsdemSphereArrays spheres = sphere_arrays<kRates>(!advance);
+  const pkddem::SsdemSphereArrays spheres = sphere_arrays<kRates>(!advance, !advance);
 
   const int inum = list->inum;
   const int *ilist = list->ilist;

@@ -67,16 +67,15 @@ class PairSSDEM : public Pair {
   // them at each init, after this style's
   void request_prediction() { prediction_requested = true; }
 
-  // for fix wall/pkd: the material of type t with itself, the overlap alarms, and the
-  // predicted velocities of atom i (or nullptr when this style makes none)
+  // for fix wall/pkd: the material of type t with itself, the overlap alarms, and atom i's
+  // state at this force evaluation (with its velocities predicted where this style predicts;
+  // at a run's setup, the last step's), colliding with its rigid body's mass or its own
   const pkddem::SsdemMaterial &type_material(int t) const { return material[t * ntypes1 + t]; }
   double overlap_warn_fraction() const { return overlap_warn; }
   double overlap_error_fraction() const { return overlap_error; }
-  const double *predicted_velocity(int i) const;
+  pkddem::SsdemSphere sphere_now(int i) const;
   // the mass atom i collides with: its rigid body's, or its own
   double contact_mass_of(int i) const { return contact_mass ? contact_mass[i] : atom->rmass[i]; }
-  // the drift velocities of the last step's force evaluation, which a run's setup repeats
-  const double *setup_drift_velocity(int i) const;
 
   static constexpr const char *STATE_FIX_ID = "PKDDEM_SSDEM_STATE";
 
@@ -87,7 +86,8 @@ class PairSSDEM : public Pair {
   void check_timestep();
   void overlap_alarm(int i, int j, double overlap, double radius) const;
   pkddem::SsdemSphere sphere(int i) const;
-  template <bool Rates> pkddem::SsdemSphereArrays sphere_arrays(bool last_drift) const;
+  template <bool Rates>
+  pkddem::SsdemSphereArrays sphere_arrays(bool drift, bool before) const;
   const pkddem::SsdemHistory *history_of(int i, int j) const;
 
   // settings

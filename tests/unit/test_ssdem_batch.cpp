@@ -20,7 +20,7 @@ namespace {
 // Particles in flat arrays, as an engine holds them; contacts between pairs of them.
 struct Scene {
   int count = 0;
-  std::vector<double> x, v, omega, v_pred, omega_pred, radius, mass;
+  std::vector<double> x, v, omega, v_end, omega_end, radius, mass;
   std::vector<SsdemHistory> slots;
   std::vector<int> first, second, param;
   std::vector<SsdemParams> table;
@@ -31,8 +31,9 @@ struct Scene {
     s.x = Vec3::load(&x[3 * i]);
     s.v = Vec3::load(&v[3 * i]);
     s.omega = Vec3::load(&omega[3 * i]);
-    s.v_pred = Vec3::load(&v_pred[3 * i]);
-    s.omega_pred = Vec3::load(&omega_pred[3 * i]);
+    // the prediction the engine makes: from the drift and the last end-of-step velocities
+    s.v_pred = 2.0 * s.v - Vec3::load(&v_end[3 * i]);
+    s.omega_pred = 2.0 * s.omega - Vec3::load(&omega_end[3 * i]);
     s.radius = radius[i];
     s.mass = mass[i];
     return s;
@@ -42,8 +43,8 @@ struct Scene {
     SsdemSphereArrays a;
     a.v = v.data();
     a.omega = omega.data();
-    a.v_pred = v_pred.data();
-    a.omega_pred = omega_pred.data();
+    a.v_end = v_end.data();
+    a.omega_end = omega_end.data();
     a.radius = radius.data();
     a.mass = mass.data();
     return a;
@@ -73,8 +74,8 @@ Scene make_scene(int contacts, bool several_types, unsigned seed)
     for (int k = 0; k < 3; k++) {
       s.v.push_back(0.01 * u(rng));
       s.omega.push_back(20.0 * u(rng));
-      s.v_pred.push_back(s.v.back() + 1e-3 * u(rng));
-      s.omega_pred.push_back(s.omega.back() + 2.0 * u(rng));
+      s.v_end.push_back(s.v.back() + 1e-3 * u(rng));
+      s.omega_end.push_back(s.omega.back() + 2.0 * u(rng));
     }
     s.radius.push_back(r);
     s.mass.push_back(2500.0 * 4.18879 * r * r * r * (1.0 + 0.1 * u(rng)));

@@ -32,23 +32,30 @@ inline void set_lane(double (&a)[3][kSsdemBatchLanes], int k, const Vec3 &v)
 }
 
 // The engine's per-particle arrays, flat: particle i's velocity is v[v_stride * i + 0..2].
-// The predicted velocities are read only by variants with rates (damping, rolling, twisting).
+// Variants with rates (damping, rolling, twisting) also read the velocities at the end of the
+// last step, v_end, from which they predict the velocities at the force's time,
+// 2 v - v_end (S12; v is the drift velocity, half a step before).
 struct SsdemSphereArrays {
   const double *v = nullptr, *omega = nullptr;
-  const double *v_pred = nullptr, *omega_pred = nullptr;
-  int v_stride = 3, pred_stride = 3;
+  const double *v_end = nullptr, *omega_end = nullptr;
+  int v_stride = 3, end_stride = 3;
   const double *radius = nullptr, *mass = nullptr;
 
   // (indexed, not through a pointer to particle i: the form the vectoriser turns into gathers)
   template <bool Rates> SsdemSphere sphere(int i) const
   {
-    const int iv = v_stride * i, ip = pred_stride * i;
+    const int iv = v_stride * i, ie = end_stride * i;
     SsdemSphere s;
     s.x = Vec3();
     s.v = {v[iv], v[iv + 1], v[iv + 2]};
     s.omega = {omega[iv], omega[iv + 1], omega[iv + 2]};
-    s.v_pred = Rates ? Vec3(v_pred[ip], v_pred[ip + 1], v_pred[ip + 2]) : s.v;
-    s.omega_pred = Rates ? Vec3(omega_pred[ip], omega_pred[ip + 1], omega_pred[ip + 2]) : s.omega;
+    if constexpr (Rates) {
+      s.v_pred = 2.0 * s.v - Vec3(v_end[ie], v_end[ie + 1], v_end[ie + 2]);
+      s.omega_pred = 2.0 * s.omega - Vec3(omega_end[ie], omega_end[ie + 1], omega_end[ie + 2]);
+    } else {
+      s.v_pred = s.v;
+      s.omega_pred = s.omega;
+    }
     s.radius = radius[i];
     s.mass = mass[i];
     return s;
