@@ -144,13 +144,12 @@ void ssdem_batch_eval(const SsdemTerms &terms, SsdemBatch &batch, const SsdemSph
                       const SsdemParams *params, const SsdemHistory *history, double dt,
                       bool update_history);
 
-// The builds of the batched law this CPU runs ("generic", "x86-64-v3", "x86-64-v4"; all give
-// the same results), the one ssdem_batch_eval runs (the default below, or the environment's
-// PKDDEM_BATCH_BUILD), and a switch to another (false: not one this CPU runs).
+// The builds of the batched law this CPU runs, narrowest first ("generic", "x86-64-v3",
+// "x86-64-v4"; all give the same results), the one ssdem_batch_eval runs (the widest, or the
+// environment's PKDDEM_BATCH_BUILD), and a switch to another (false: not one this CPU runs).
 std::vector<std::string> ssdem_batch_builds();
 const char *ssdem_batch_build();
 bool use_ssdem_batch_build(const std::string &name);
-inline constexpr const char *kSsdemBatchDefaultBuild = "x86-64-v4";
 
 }    // namespace pkddem
 

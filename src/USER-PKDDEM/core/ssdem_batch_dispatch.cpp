@@ -20,41 +20,41 @@ using BatchFn = void (*)(PKDDEM_BATCH_ARGS);
 struct Build {
   const char *name;
   BatchFn eval;
-  bool runs_here;
 };
 
-// narrowest first
-std::vector<Build> all_builds()
+// the builds this CPU runs, narrowest first
+const std::vector<Build> &runnable_builds()
 {
-  std::vector<Build> builds{{"generic", &ssdem_batch_eval_generic, true}};
+  static const std::vector<Build> builds = [] {
+    std::vector<Build> b{{"generic", &ssdem_batch_eval_generic}};
 #if PKDDEM_BATCH_X86
-  __builtin_cpu_init();
-  const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-      __builtin_cpu_supports("bmi2");
-  const bool v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-  builds.push_back({"x86-64-v3", &ssdem_batch_eval_x86_64_v3, v3});
-  builds.push_back({"x86-64-v4", &ssdem_batch_eval_x86_64_v4, v4});
+    __builtin_cpu_init();
+    const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+        __builtin_cpu_supports("bmi2");
+    const bool v4 = v3 && __builtin_cpu_supports("avx512f") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512bw");
+    if (v3) b.push_back({"x86-64-v3", &ssdem_batch_eval_x86_64_v3});
+    if (v4) b.push_back({"x86-64-v4", &ssdem_batch_eval_x86_64_v4});
 #endif
+    return b;
+  }();
   return builds;
 }
 
 const Build *find_build(const std::string &name)
 {
-  static const std::vector<Build> builds = all_builds();
-  for (const Build &b : builds)
-    if (b.runs_here && name == b.name) return &b;
+  for (const Build &b : runnable_builds())
+    if (name == b.name) return &b;
   return nullptr;
 }
 
-// the environment's PKDDEM_BATCH_BUILD if this CPU runs it, else the default
+// the environment's PKDDEM_BATCH_BUILD if this CPU runs it, else the widest it runs
 const Build *initial_build()
 {
   const char *requested = std::getenv("PKDDEM_BATCH_BUILD");
-  if (requested && find_build(requested)) return find_build(requested);
-  for (const char *name : {kSsdemBatchDefaultBuild, "generic"})
-    if (find_build(name)) return find_build(name);
-  return nullptr;
+  if (const Build *b = requested ? find_build(requested) : nullptr) return b;
+  return &runnable_builds().back();
 }
 
 const Build *&current_build()
@@ -83,8 +83,7 @@ bool use_ssdem_batch_build(const std::string &name)
 std::vector<std::string> ssdem_batch_builds()
 {
   std::vector<std::string> names;
-  for (const char *name : {"generic", "x86-64-v3", "x86-64-v4"})
-    if (find_build(name)) names.push_back(name);
+  for (const Build &b : runnable_builds()) names.push_back(b.name);
   return names;
 }
 
