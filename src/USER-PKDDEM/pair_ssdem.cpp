@@ -352,14 +352,20 @@ void PairSSDEM::unpack_forward_comm(int n, int first, double *buf)
 }
 #endif
 
+// Atom i's state from the given velocity records (sphere_arrays), position included.
+SsdemSphere PairSSDEM::sphere_from(int i, bool drift, bool before) const
+{
+  SsdemSphere s = terms_need_prediction()
+      ? sphere_arrays<true>(drift, before).sphere<true>(i)
+      : sphere_arrays<false>(false, false).sphere<false>(i);
+  s.x = Vec3::load(atom->x[i]);
+  return s;
+}
+
 // The state of atom i at this force evaluation, for fix wall/pkd's contacts.
 SsdemSphere PairSSDEM::sphere_now(int i) const
 {
-  const bool setup = update->setupflag;
-  SsdemSphere s = terms_need_prediction() ? sphere_arrays<true>(setup, setup).sphere<true>(i)
-                                          : sphere_arrays<false>(false, false).sphere<false>(i);
-  s.x = Vec3::load(atom->x[i]);
-  return s;
+  return sphere_from(i, update->setupflag, update->setupflag);
 }
 
 // The state the last force evaluation saw, for single() between steps: by then an owned
@@ -367,13 +373,7 @@ SsdemSphere PairSSDEM::sphere_now(int i) const
 // still the one communicated before the forces. Both predict from the record before the latest.
 SsdemSphere PairSSDEM::sphere(int i) const
 {
-  SsdemSphere s;
-  if (!terms_need_prediction())
-    s = sphere_arrays<false>(false, false).sphere<false>(i);
-  else
-    s = sphere_arrays<true>(update->setupflag || i < atom->nlocal, true).sphere<true>(i);
-  s.x = Vec3::load(atom->x[i]);
-  return s;
+  return sphere_from(i, update->setupflag || i < atom->nlocal, true);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -86,6 +86,7 @@ class PairSSDEM : public Pair {
   void check_timestep();
   void overlap_alarm(int i, int j, double overlap, double radius) const;
   pkddem::SsdemSphere sphere(int i) const;
+  pkddem::SsdemSphere sphere_from(int i, bool drift, bool before) const;
   template <bool Rates>
   pkddem::SsdemSphereArrays sphere_arrays(bool drift, bool before) const;
   const pkddem::SsdemHistory *history_of(int i, int j) const;
