@@ -439,6 +439,27 @@ int small_cell_limit(int order)
   return limit[std::clamp(order, 0, kMultipoleMaxOrder)];
 }
 
+// The opening test, for the cell of a node (GravityTree::Node or an imported one) whose centre
+// of mass is at cm, against the target box lo..hi: accepted when cm lies beyond the cell's
+// opening radius from the box and, with softening, every pair lies beyond 2 eps_ij = eps_i +
+// eps_j (the expansion then exactly Newtonian).
+template <class CellNode>
+PKDDEM_INLINE bool opens_far(const CellNode &cell, const double *cm, const double *lo,
+                             const double *hi, bool softened, double target_eps_max)
+{
+  double d2 = 0.0;    // from the centre of mass to the nearest point of the target box
+  for (int d = 0; d < 3; d++) {
+    const double gap = std::max({lo[d] - cm[d], 0.0, cm[d] - hi[d]});
+    d2 += gap * gap;
+  }
+  if (!(d2 > cell.r_open2)) return false;
+  if (softened) {
+    const double reach = cell.bmax + cell.eps_max + target_eps_max;
+    if (d2 < reach * reach) return false;
+  }
+  return true;
+}
+
 // Walk groups: the targets of a cell of up to this many particles share one walk (and one
 // p-list and c-list), its opening tests made against the cell's box. The walk and the list
 // set-up are paid once per group; the lists get longer and the forces more accurate at a
@@ -688,17 +709,8 @@ bool GravityTree::accepts(const Node &cell, const Vec3 &shift, const double *lo,
                           double target_eps_max, bool &as_particles) const
 {
   const double c[3] = {cell.cm[0] + shift.x, cell.cm[1] + shift.y, cell.cm[2] + shift.z};
-  double d2 = 0.0;    // from the centre of mass to the nearest point of the target box
-  for (int d = 0; d < 3; d++) {
-    const double gap = std::max({lo[d] - c[d], 0.0, c[d] - hi[d]});
-    d2 += gap * gap;
-  }
-  if (!(d2 > cell.r_open2)) return false;
-  if (opt_.softening != GravitySoftening::none) {
-    // every pair beyond 2 eps_ij = eps_i + eps_j: the expansion is then exactly Newtonian
-    const double reach = cell.bmax + cell.eps_max + target_eps_max;
-    if (d2 < reach * reach) return false;
-  }
+  if (!opens_far(cell, c, lo, hi, opt_.softening != GravitySoftening::none, target_eps_max))
+    return false;
   as_particles = cell.count <= small_cell_limit(opt_.order);
   return true;
 }
@@ -721,16 +733,7 @@ void GravityTree::walk(const double *lo, const double *hi, double target_eps_max
       const int index = lists.stack.back();
       lists.stack.pop_back();
       const Node &nd = nodes[index];
-      double d2 = 0.0;
-      for (int d = 0; d < 3; d++) {
-        const double gap = std::max({blo[d] - nd.cm[d], 0.0, nd.cm[d] - bhi[d]});
-        d2 += gap * gap;
-      }
-      bool accepted = d2 > nd.r_open2;
-      if (accepted && softened) {
-        const double reach = nd.bmax + nd.eps_max + target_eps_max;
-        accepted = !(d2 < reach * reach);
-      }
+      const bool accepted = opens_far(nd, nd.cm, blo, bhi, softened, target_eps_max);
       if (accepted && nd.count > small) {
         lists.cells.add(nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
                         &field_f_[index * kMultipoleSize]);
@@ -773,17 +776,8 @@ void GravityTree::walk_imported(const Imported &in, const double *lo, const doub
     const int index = lists.stack.back();
     lists.stack.pop_back();
     const Imported::Node &nd = nodes[index];
-    // the local walk's test (walk), the image shift already in cm
-    double d2 = 0.0;
-    for (int d = 0; d < 3; d++) {
-      const double gap = std::max({lo[d] - nd.cm[d], 0.0, nd.cm[d] - hi[d]});
-      d2 += gap * gap;
-    }
-    bool accepted = d2 > nd.r_open2;
-    if (accepted && softened) {
-      const double reach = nd.bmax + nd.eps_max + target_eps_max;
-      accepted = !(d2 < reach * reach);
-    }
+    // (the image shift already in cm)
+    const bool accepted = opens_far(nd, nd.cm, lo, hi, softened, target_eps_max);
     // a childless node without particles was accepted for the whole target box (it fails
     // here by round-off at most, as the box and its groups' boxes are the same doubles)
     const bool bare = nd.child < 0 && nd.first < 0;
