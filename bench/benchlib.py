@@ -11,3 +11,17 @@ def cpu_name():
     except OSError:
         pass
     return "unknown CPU"
+
+
+def run_on_own_core(run, min_cpu, describe, tries=3):
+    """Calls run() (a timed benchmark run whose result has "cpu", its CPU use in percent of its
+    wall time) until one had its core to itself (cpu >= min_cpu), at most `tries` times, printing
+    describe(result) for each; returns the last result."""
+    for attempt in range(tries):
+        t = run()
+        busy = t["cpu"] < min_cpu
+        again = ", shared core: again" if busy and attempt < tries - 1 else ""
+        print(f"{describe(t)} ({t['cpu']:.0f}% CPU{again})", flush=True)
+        if not busy:
+            break
+    return t

@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, run_on_own_core  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"
@@ -116,19 +116,16 @@ def run_bed(args):
     best = {}
     for rep in range(args.repeats):
         for style in STYLES:
-            for attempt in range(3):
-                log = RESULTS / f"bed_{style}_np{args.np}_r{rep + 1}.log"
-                t = parse_timing(lammps(BED_DECK, log,
-                                        {"style": style, "data": BED_DATA,
-                                         "warmup": args.warmup, "steps": args.steps},
-                                        nprocs=args.np))
-                busy = t["cpu"] < args.min_cpu
-                print(f"  repeat {rep + 1} {style:14s} loop {us_per_atom_step(t['loop'], t):.4f}"
-                      f"  pair {us_per_atom_step(t['Pair'], t):.4f} us/atom-step"
-                      f"  ({t['cpu']:.0f}% CPU{', shared core: again' if busy and attempt < 2 else ''})",
-                      flush=True)
-                if not busy:
-                    break
+            log = RESULTS / f"bed_{style}_np{args.np}_r{rep + 1}.log"
+            t = run_on_own_core(
+                lambda: parse_timing(lammps(BED_DECK, log,
+                                            {"style": style, "data": BED_DATA,
+                                             "warmup": args.warmup, "steps": args.steps},
+                                            nprocs=args.np)),
+                args.min_cpu,
+                lambda t: (f"  repeat {rep + 1} {style:14s} loop "
+                           f"{us_per_atom_step(t['loop'], t):.4f}  pair "
+                           f"{us_per_atom_step(t['Pair'], t):.4f} us/atom-step "))
             if style not in best or t["loop"] < best[style]["loop"]:
                 best[style] = t
     for style in STYLES:

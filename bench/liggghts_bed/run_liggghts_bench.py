@@ -54,7 +54,7 @@ import pkdtest  # noqa: E402
 import test_liggghts as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, run_on_own_core  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
 BED_DECK = ROOT / "bench" / "ssdem_bed" / "in.bed"
@@ -325,16 +325,13 @@ def run_bed(args):
     best, raw = {}, {c: [] for c in configs}
     for rep in range(args.repeats):
         for cfg in configs:
-            for attempt in range(3):
-                t = run_config(cfg, rep, args)
-                busy = t["cpu"] < args.min_cpu
-                raw[cfg].append(t)
-                print(f"  repeat {rep + 1} {cfg[0]:8s} {cfg[1]:15s} {cfg[2]:9s} "
-                      f"total {us(t, 'loop'):.4f} pair {us(t, 'pair'):.4f} us/atom-step "
-                      f"({t['cpu']:.0f}% CPU{', shared core: again' if busy and attempt < 2 else ''})",
-                      flush=True)
-                if not busy:
-                    break
+            def run_and_keep():
+                raw[cfg].append(run_config(cfg, rep, args))
+                return raw[cfg][-1]
+            t = run_on_own_core(run_and_keep, args.min_cpu,
+                                lambda t: (f"  repeat {rep + 1} {cfg[0]:8s} {cfg[1]:15s} "
+                                           f"{cfg[2]:9s} total {us(t, 'loop'):.4f} pair "
+                                           f"{us(t, 'pair'):.4f} us/atom-step"))
             if cfg not in best or t["loop"] < best[cfg]["loop"]:
                 best[cfg] = t
     return configs, best, raw
