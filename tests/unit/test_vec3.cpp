@@ -41,3 +41,17 @@ TEST(Vec3, RotateByIsOrthogonalAndCloseToTheExactAngle)
     EXPECT_GT(got, 0.0);
   }
 }
+
+TEST(Vec3, RotateByThenBetweenIsTheTwoRotationsInTurn)
+{
+  // the contact law's one-division form of the spring's two rotations
+  const Vec3 v{0.3, -2.0, 1.1};
+  const Vec3 from = (1.0 / std::sqrt(3.0)) * Vec3{1, 1, 1};
+  for (const Vec3 &to : {from, (1.0 / std::sqrt(2.0)) * Vec3{1, -1, 0}, Vec3{0, 0, 1}}) {
+    for (const Vec3 &phi : {Vec3{}, Vec3{1e-6, 0, 2e-6}, Vec3{0.1, -0.2, 0.05}}) {
+      const Vec3 both = pkddem::rotate_by_then_between(v, phi, from, to);
+      const Vec3 in_turn = pkddem::rotate_between(pkddem::rotate_by(v, phi), from, to);
+      EXPECT_NEAR(pkddem::norm(both - in_turn), 0.0, kRoundoff);
+    }
+  }
+}
