@@ -413,58 +413,32 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
   constexpr bool kRates = Damping || Rolling || Twisting;
   if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
 
-  const double *x = flat(atom->x);
-  const double *radius = atom->radius;
-  const tagint *tag = atom->tag;
-  const int *type = atom->type;
-  const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
-  const pkddem::SsdemSphereArrays spheres = sphere_arrays<kRates>(!advance, !advance);
+  pkddem::SsdemNeighborList neighbors;
+  neighbors.inum = list->inum;
+  neighbors.ilist = list->ilist;
+  neighbors.numneigh = list->numneigh;
+  neighbors.firstneigh = list->firstneigh;
+  neighbors.index_mask = NEIGHMASK;
 
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
-  pkddem::SsdemBatch &b = *batch;
-  b.size = 0;
-  int lanes = 0;    // b.size, in a register: the stores into b could alias it
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    const int first = kHistory ? first_slot[ii] : 0;
-    // i's values in locals: the stores below could alias them for all the compiler knows
-    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], radi = radius[i];
-    const tagint tagi = tag[i];
-    const int irow = type[i] * ntypes1;
-
-    // Without branching on which pairs touch (a branch mispredicted on a good share of
-    // them): every pair is written into the next lane, which only a contact keeps.
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = x[3 * j] - xi;
-      const double dely = x[3 * j + 1] - yi;
-      const double delz = x[3 * j + 2] - zi;
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double radsum = radi + radius[j];
-      const bool touch = rsq < radsum * radsum;
-      if (kHistory) {
-        const int slot = first + jj;
-        if (touching[slot] & !touch) slots[slot] = SsdemHistory();    // a contact that ended
-        touching[slot] = touch;
-      }
-      // the lower ID is "p": the same arithmetic on every rank that holds the pair
-      b.set(lanes, Vec3(delx, dely, delz), i, j, tag[j] < tagi, irow + type[j], first + jj);
-      lanes += touch;
-      if (lanes == pkddem::SsdemBatch::kLanes) {
-        b.size = lanes;
-        flush_batch<kHistory>(spheres, advance);
-        lanes = 0;
-      }
-    }
+  pkddem::SsdemScanArrays arrays;
+  arrays.x = flat(atom->x);
+  arrays.radius = atom->radius;
+  arrays.type = atom->type;
+  arrays.type_row = ntypes1;
+  static_assert(sizeof(tagint) == 4 || sizeof(tagint) == 8, "IDs of 32 or 64 bits");
+  if constexpr (sizeof(tagint) == 8)
+    arrays.id64 = reinterpret_cast<const std::int64_t *>(atom->tag);
+  else
+    arrays.id32 = reinterpret_cast<const std::int32_t *>(atom->tag);
+  if (kHistory) {
+    arrays.first_slot = first_slot.data();
+    arrays.touching = touching.data();
+    arrays.slots = slots.data();
   }
-  b.size = lanes;
-  flush_batch<kHistory>(spheres, advance);
+
+  const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
+  BatchSink sink{this, sphere_arrays<kRates>(!advance, !advance), advance};
+  pkddem::ssdem_batch_scan(neighbors, arrays, *batch, &BatchSink::flush<kHistory>, &sink);
   if (kHistory && advance) history_dirty = true;
 }
 

@@ -82,6 +82,17 @@ class PairSSDEM : public Pair {
  protected:
   template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);
   template <bool History> void flush_batch(const pkddem::SsdemSphereArrays &, bool advance);
+  // what the scan of the neighbor list hands each block of pairs to
+  struct BatchSink {
+    PairSSDEM *pair;
+    pkddem::SsdemSphereArrays spheres;
+    bool advance;
+    template <bool History> static void flush(void *sink, pkddem::SsdemBatch &)
+    {
+      auto *s = static_cast<BatchSink *>(sink);
+      s->pair->flush_batch<History>(s->spheres, s->advance);
+    }
+  };
   void allocate();
   void check_timestep();
   void overlap_alarm(int i, int j, double overlap, double radius) const;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -202,4 +204,213 @@ TEST(SsdemBatch, SceneCoversSlidingStickingAndNewContacts)
   EXPECT_GT(fresh, 10);
   EXPECT_GT(sliding, 10);
   EXPECT_GT(sticking, 10);
+}
+
+/* ----------------------------------------------------------------------
+   the scan of a neighbor list (ssdem_batch_scan), against the plain definition
+------------------------------------------------------------------------- */
+
+namespace {
+
+// Beads in a box with a half neighbor list (pairs within the contact distance plus a skin,
+// in a shuffled order, lists of every length from 0 to about 20, each entry with LAMMPS's
+// special-bond bits set above the index), shuffled IDs, three types, and a history whose
+// touching flags say some pairs touched at the last scan: some still touch, others have
+// separated.
+struct ListScene {
+  int count = 0;
+  std::vector<double> x, radius;
+  std::vector<int> type;
+  std::vector<std::int64_t> id64;
+  std::vector<std::int32_t> id32;
+  std::vector<int> ilist, numneigh, first_slot;
+  std::vector<std::vector<int>> neighbors;
+  std::vector<int *> firstneigh;
+  std::vector<unsigned char> touching;
+  std::vector<SsdemHistory> slots;
+  static constexpr int kIndexMask = 0x1FFFFFFF;
+
+  SsdemNeighborList list()
+  {
+    SsdemNeighborList l;
+    l.inum = static_cast<int>(ilist.size());
+    l.ilist = ilist.data();
+    l.numneigh = numneigh.data();
+    l.firstneigh = firstneigh.data();
+    l.index_mask = kIndexMask;
+    return l;
+  }
+  SsdemScanArrays arrays(bool wide_ids, bool history)
+  {
+    SsdemScanArrays a;
+    a.x = x.data();
+    a.radius = radius.data();
+    a.type = type.data();
+    a.type_row = 4;
+    if (wide_ids)
+      a.id64 = id64.data();
+    else
+      a.id32 = id32.data();
+    if (history) {
+      a.first_slot = first_slot.data();
+      a.touching = touching.data();
+      a.slots = slots.data();
+    }
+    return a;
+  }
+};
+
+ListScene make_list_scene(unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ListScene s;
+  s.count = 600;
+  const double box = 6e-3;    // about 12 bead diameters
+  for (int i = 0; i < s.count; i++) {
+    for (int k = 0; k < 3; k++) s.x.push_back(box * u(rng));
+    s.radius.push_back(5e-4 * (0.8 + 0.4 * u(rng)));
+    s.type.push_back(1 + static_cast<int>(3 * u(rng)));
+  }
+  std::vector<std::int64_t> ids(s.count);
+  for (int i = 0; i < s.count; i++) ids[i] = 5000000000LL + 7 * i;
+  std::shuffle(ids.begin(), ids.end(), rng);
+  s.id64 = ids;
+  for (std::int64_t id : ids) s.id32.push_back(static_cast<std::int32_t>(id - 4999990000LL));
+  s.neighbors.resize(s.count);
+  for (int i = 0; i < s.count; i++) {
+    for (int j = i + 1; j < s.count; j++) {
+      double rsq = 0.0;
+      for (int k = 0; k < 3; k++) {
+        const double d = s.x[3 * j + k] - s.x[3 * i + k];
+        rsq += d * d;
+      }
+      const double cut = s.radius[i] + s.radius[j] + 2e-4;
+      if (rsq < cut * cut && s.neighbors[i].size() < 22) s.neighbors[i].push_back(j | (1 << 30));
+    }
+    std::shuffle(s.neighbors[i].begin(), s.neighbors[i].end(), rng);
+  }
+  // the list in a shuffled order of first particles
+  for (int i = 0; i < s.count; i++) s.ilist.push_back(i);
+  std::shuffle(s.ilist.begin(), s.ilist.end(), rng);
+  s.numneigh.resize(s.count);
+  s.firstneigh.resize(s.count);
+  int slots = 0;
+  for (int ii = 0; ii < s.count; ii++) {
+    const int i = s.ilist[ii];
+    s.numneigh[i] = static_cast<int>(s.neighbors[i].size());
+    s.firstneigh[i] = s.neighbors[i].data();
+    s.first_slot.push_back(slots);
+    slots += s.numneigh[i];
+  }
+  s.touching.resize(slots);
+  s.slots.resize(slots);
+  for (int k = 0; k < slots; k++) {
+    s.touching[k] = u(rng) < 0.4 ? 1 : 0;
+    if (s.touching[k]) {
+      s.slots[k].normal = {0.0, 0.0, 1.0};
+      s.slots[k].age = 1.0 + k;
+    }
+  }
+  return s;
+}
+
+struct Listed {
+  int first, second, second_is_p, param, slot;
+  double rho[3];
+};
+
+struct Recorder {
+  std::vector<Listed> pairs;
+  std::vector<int> block_sizes;
+  static void sink(void *self, SsdemBatch &b)
+  {
+    auto *r = static_cast<Recorder *>(self);
+    r->block_sizes.push_back(b.size);
+    for (int k = 0; k < b.size; k++)
+      r->pairs.push_back({b.first[k], b.second[k], b.second_is_p[k], b.param[k], b.slot[k],
+                          {b.rho[0][k], b.rho[1][k], b.rho[2][k]}});
+  }
+};
+
+}    // namespace
+
+TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
+{
+  const std::string initial = ssdem_batch_build();
+  for (const std::string &build : ssdem_batch_builds()) {
+    ASSERT_TRUE(use_ssdem_batch_build(build));
+    for (bool wide_ids : {false, true}) {
+      for (bool history : {true, false}) {
+        SCOPED_TRACE(build + (wide_ids ? ", 64-bit IDs" : ", 32-bit IDs") +
+                     (history ? ", history" : ", no history"));
+        ListScene s = make_list_scene(21);
+        const std::vector<unsigned char> touching_before = s.touching;
+
+        // the definition: every pair of the list in order, kept where the spheres overlap
+        std::vector<Listed> expected;
+        std::vector<unsigned char> touching_after(s.touching.size());
+        int ended = 0;
+        for (int ii = 0; ii < s.count; ii++) {
+          const int i = s.ilist[ii];
+          for (int jj = 0; jj < s.numneigh[i]; jj++) {
+            const int j = s.firstneigh[i][jj] & ListScene::kIndexMask;
+            const double d[3] = {s.x[3 * j] - s.x[3 * i], s.x[3 * j + 1] - s.x[3 * i + 1],
+                                 s.x[3 * j + 2] - s.x[3 * i + 2]};
+            const double radsum = s.radius[i] + s.radius[j];
+            const bool touch = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum;
+            const int slot = history ? s.first_slot[ii] + jj : jj;
+            if (history) {
+              touching_after[slot] = touch;
+              ended += touching_before[slot] && !touch;
+            }
+            if (touch)
+              expected.push_back({i, j, s.id64[j] < s.id64[i] ? 1 : 0,
+                                  4 * s.type[i] + s.type[j], slot, {d[0], d[1], d[2]}});
+          }
+        }
+
+        Recorder r;
+        const SsdemNeighborList list = s.list();
+        SsdemBatch batch;
+        ssdem_batch_scan(list, s.arrays(wide_ids, history), batch, &Recorder::sink, &r);
+
+        ASSERT_GT(expected.size(), 3u * SsdemBatch::kLanes);    // several blocks
+        ASSERT_EQ(r.pairs.size(), expected.size());
+        for (size_t k = 0; k < expected.size(); k++) {
+          const Listed &a = r.pairs[k], &e = expected[k];
+          EXPECT_EQ(a.first, e.first) << k;
+          EXPECT_EQ(a.second, e.second) << k;
+          EXPECT_EQ(a.second_is_p, e.second_is_p) << k;
+          EXPECT_EQ(a.param, e.param) << k;
+          EXPECT_EQ(a.slot, e.slot) << k;
+          for (int c = 0; c < 3; c++) EXPECT_EQ(a.rho[c], e.rho[c]) << k;
+        }
+        // every block but the last is at least kLanes long; none beyond the batch's room
+        for (size_t n = 0; n < r.block_sizes.size(); n++) {
+          EXPECT_LE(r.block_sizes[n], SsdemBatch::kCapacity);
+          if (n + 1 < r.block_sizes.size()) {
+            EXPECT_GE(r.block_sizes[n], SsdemBatch::kLanes);
+          }
+          EXPECT_GT(r.block_sizes[n], 0);
+        }
+        EXPECT_EQ(batch.size, 0);
+        if (history) {
+          EXPECT_EQ(s.touching, touching_after);
+          // ended contacts lose their history; the others keep theirs
+          ASSERT_GT(ended, 20);
+          for (size_t k = 0; k < s.slots.size(); k++) {
+            if (touching_before[k] && !touching_after[k]) {
+              EXPECT_FALSE(s.slots[k].in_contact()) << "slot " << k;
+            } else if (touching_before[k]) {
+              EXPECT_EQ(s.slots[k].age, 1.0 + k) << "slot " << k;
+            }
+          }
+        } else {
+          EXPECT_EQ(s.touching, touching_before);
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(use_ssdem_batch_build(initial));
 }

@@ -8,12 +8,18 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include <immintrin.h>
+#define PKDDEM_SCAN_AVX512 1
+#endif
+
 #ifndef PKDDEM_BATCH_ISA
 #define PKDDEM_BATCH_ISA generic
 #endif
 #define PKDDEM_CAT_(a, b) a##b
 #define PKDDEM_CAT(a, b) PKDDEM_CAT_(a, b)
 #define PKDDEM_BATCH_EVAL PKDDEM_CAT(ssdem_batch_eval_, PKDDEM_BATCH_ISA)
+#define PKDDEM_BATCH_SCAN PKDDEM_CAT(ssdem_batch_scan_, PKDDEM_BATCH_ISA)
 
 #if defined(__GNUC__) && !defined(__clang__)
 #define PKDDEM_SCALAR_LOOP __attribute__((optimize("no-tree-vectorize")))
@@ -147,7 +153,176 @@ template <int... I> constexpr std::array<EvalFn, 32> table(std::integer_sequence
 
 constexpr std::array<EvalFn, 32> kVariants = table(std::make_integer_sequence<int, 32>{});
 
+
+/* ----------------------------------------------------------------------
+   the scan of the neighbor list: the distance of every pair, and the overlapping ones listed
+------------------------------------------------------------------------- */
+
+// One particle i's share of the scan (the values of i in locals).
+template <class Id> struct ScanFirst {
+  int i, first_slot, param_row;
+  double x, y, z, radius;
+  Id id;
+};
+
+template <class Id>
+PKDDEM_HOT_INLINE ScanFirst<Id> scan_first(const SsdemNeighborList &list,
+                                           const SsdemScanArrays &a, const Id *id, int ii)
+{
+  const int i = list.ilist[ii];
+  return {i,
+          a.first_slot ? a.first_slot[ii] : 0,
+          a.type[i] * a.type_row,
+          a.x[3 * i],
+          a.x[3 * i + 1],
+          a.x[3 * i + 2],
+          a.radius[i],
+          id[i]};
+}
+
+// One pair at a time, without branching on which pairs touch (a branch mispredicted on a good
+// share of them): every pair is written into the next lane, which only a contact keeps.
+template <class Id>
+PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int jnum,
+                                  const SsdemNeighborList &list, const SsdemScanArrays &a,
+                                  const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
+                                  void *context)
+{
+  const bool history = a.first_slot != nullptr;
+  for (int jj = 0; jj < jnum; jj++) {
+    const int j = jlist[jj] & list.index_mask;
+    const double delx = a.x[3 * j] - p.x;
+    const double dely = a.x[3 * j + 1] - p.y;
+    const double delz = a.x[3 * j + 2] - p.z;
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    const double radsum = p.radius + a.radius[j];
+    const bool touch = rsq < radsum * radsum;
+    const int slot = p.first_slot + jj;
+    if (history) {
+      if (a.touching[slot] & !touch) a.slots[slot] = SsdemHistory();    // a contact that ended
+      a.touching[slot] = touch;
+    }
+    b.set(lanes, Vec3(delx, dely, delz), p.i, j, id[j] < p.id, p.param_row + a.type[j], slot);
+    lanes += touch;
+    if (lanes == SsdemBatch::kLanes) {
+      b.size = lanes;
+      sink(context, b);
+      lanes = 0;
+    }
+  }
+  return lanes;
+}
+
+#if PKDDEM_SCAN_AVX512
+// Eight pairs at a time: the neighbors' positions and radii gathered, the distances in one
+// vector (the same operations, in the same order, as scan_scalar), the overlapping pairs
+// compressed into the next lanes (whose arrays have room for eight more).
+template <class Id>
+PKDDEM_HOT_INLINE __mmask8 id_below(const Id *id, __m256i j, __mmask8 live, Id mine)
+{
+  if constexpr (sizeof(Id) == 4) {
+    const __m256i ids = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, j,
+                                                     reinterpret_cast<const int *>(id), 4);
+    return _mm256_cmplt_epi32_mask(ids, _mm256_set1_epi32(static_cast<int>(mine)));
+  } else {
+    const __m512i ids = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), live, j,
+                                                    reinterpret_cast<const long long *>(id), 8);
+    return _mm512_cmplt_epi64_mask(ids, _mm512_set1_epi64(static_cast<long long>(mine)));
+  }
+}
+
+template <class Id>
+PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int jnum,
+                                  const SsdemNeighborList &list, const SsdemScanArrays &a,
+                                  const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
+                                  void *context)
+{
+  const bool history = a.first_slot != nullptr;
+  const __m512d xi = _mm512_set1_pd(p.x), yi = _mm512_set1_pd(p.y), zi = _mm512_set1_pd(p.z);
+  const __m512d radi = _mm512_set1_pd(p.radius);
+  const __m256i index_mask = _mm256_set1_epi32(list.index_mask);
+  const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int jj = 0; jj < jnum; jj += 8) {
+    const __mmask8 live = static_cast<__mmask8>(jnum - jj >= 8 ? 0xff : (1u << (jnum - jj)) - 1);
+    const __m256i j = _mm256_and_si256(_mm256_maskz_loadu_epi32(live, jlist + jj), index_mask);
+    const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512d delx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x, 8), xi);
+    const __m512d dely = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x + 1, 8), yi);
+    const __m512d delz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x + 2, 8), zi);
+    const __m512d rsq = _mm512_add_pd(
+        _mm512_add_pd(_mm512_mul_pd(delx, delx), _mm512_mul_pd(dely, dely)),
+        _mm512_mul_pd(delz, delz));
+    const __m512d radsum =
+        _mm512_add_pd(radi, _mm512_mask_i32gather_pd(zero, live, j, a.radius, 8));
+    const __mmask8 touch =
+        _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(radsum, radsum), _CMP_LT_OQ);
+    const int slot = p.first_slot + jj;
+    if (history) {
+      unsigned char *flags = a.touching + slot;
+      const __m128i was = _mm_maskz_loadu_epi8(live, flags);
+      unsigned ended = _mm_test_epi8_mask(was, was) & live & ~touch;
+      for (; ended; ended &= ended - 1) a.slots[slot + __builtin_ctz(ended)] = SsdemHistory();
+      _mm_mask_storeu_epi8(flags, live, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
+    }
+    const __m256i types = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, j, a.type, 4);
+    const __m256i param = _mm256_add_epi32(types, _mm256_set1_epi32(p.param_row));
+    const __m256i second_p =
+        _mm256_maskz_mov_epi32(id_below(id, j, live, p.id), _mm256_set1_epi32(1));
+    const __m256i slots = _mm256_add_epi32(iota, _mm256_set1_epi32(slot));
+    _mm512_storeu_pd(&b.rho[0][lanes], _mm512_maskz_compress_pd(touch, delx));
+    _mm512_storeu_pd(&b.rho[1][lanes], _mm512_maskz_compress_pd(touch, dely));
+    _mm512_storeu_pd(&b.rho[2][lanes], _mm512_maskz_compress_pd(touch, delz));
+    auto store = [&](int *to, __m256i values) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i *>(to),
+                          _mm256_maskz_compress_epi32(touch, values));
+    };
+    _mm256_storeu_si256(reinterpret_cast<__m256i *>(&b.first[lanes]), _mm256_set1_epi32(p.i));
+    store(&b.second[lanes], j);
+    store(&b.second_is_p[lanes], second_p);
+    store(&b.param[lanes], param);
+    store(&b.slot[lanes], slots);
+    lanes += __builtin_popcount(touch);
+    if (lanes >= SsdemBatch::kLanes) {
+      b.size = lanes;
+      sink(context, b);
+      lanes = 0;
+    }
+  }
+  return lanes;
+}
+#endif
+
+template <class Id>
+void scan_list(const SsdemNeighborList &list, const SsdemScanArrays &a, const Id *id,
+               SsdemBatch &b, SsdemBatchSink sink, void *context)
+{
+  int lanes = 0;    // b.size, in a register: the stores into b could alias it
+  for (int ii = 0; ii < list.inum; ii++) {
+    const ScanFirst<Id> p = scan_first(list, a, id, ii);
+    const int *jlist = list.firstneigh[p.i];
+    const int jnum = list.numneigh[p.i];
+#if PKDDEM_SCAN_AVX512
+    lanes = scan_avx512(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+#else
+    lanes = scan_scalar(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+#endif
+  }
+  b.size = lanes;
+  if (lanes > 0) sink(context, b);
+  b.size = 0;
+}
+
 }    // namespace
+
+void PKDDEM_BATCH_SCAN(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
+                       SsdemBatch &batch, SsdemBatchSink sink, void *context)
+{
+  if (arrays.id64)
+    scan_list(list, arrays, arrays.id64, batch, sink, context);
+  else
+    scan_list(list, arrays, arrays.id32, batch, sink, context);
+}
 
 void PKDDEM_BATCH_EVAL(const SsdemTerms &terms, SsdemBatch &batch,
                        const SsdemSphereArrays &spheres, const SsdemParams *params,

@@ -12,19 +12,23 @@
 
 #include "ssdem_contact.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace pkddem {
 
+// A block is evaluated once it holds kSsdemBatchLanes pairs; its arrays have room for one
+// more vector of pairs, as many as a vectorised scan of the neighbor list lists at once.
 constexpr int kSsdemBatchLanes = 32;
+constexpr int kSsdemBatchCapacity = kSsdemBatchLanes + 8;
 
-inline Vec3 lane(const double (&a)[3][kSsdemBatchLanes], int k)
+inline Vec3 lane(const double (&a)[3][kSsdemBatchCapacity], int k)
 {
   return {a[0][k], a[1][k], a[2][k]};
 }
 
-inline void set_lane(double (&a)[3][kSsdemBatchLanes], int k, const Vec3 &v)
+inline void set_lane(double (&a)[3][kSsdemBatchCapacity], int k, const Vec3 &v)
 {
   a[0][k] = v.x;
   a[1][k] = v.y;
@@ -64,26 +68,27 @@ struct SsdemSphereArrays {
 
 struct SsdemBatch {
   static constexpr int kLanes = kSsdemBatchLanes;
+  static constexpr int kCapacity = kSsdemBatchCapacity;
   int size = 0;
 
   // in: x_second - x_first, the two particles' indices, 1 where second is p (else 0), the
   // type pair's index into the parameter table, the contact's history slot
-  alignas(64) double rho[3][kLanes];
-  alignas(64) int first[kLanes], second[kLanes];
-  alignas(64) int second_is_p[kLanes];
-  alignas(64) int param[kLanes], slot[kLanes];
+  alignas(64) double rho[3][kCapacity];
+  alignas(64) int first[kCapacity], second[kCapacity];
+  alignas(64) int second_is_p[kCapacity];
+  alignas(64) int param[kCapacity], slot[kCapacity];
   // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
   // contact the one it starts with
-  alignas(64) double sqrt_mu_in[kLanes];
+  alignas(64) double sqrt_mu_in[kCapacity];
   // out: the history advanced (variants with history), the force on first (on second:
   // -force), the torques, the overlap and the elastic energy
-  alignas(64) double spring[3][kLanes], normal[3][kLanes];
-  alignas(64) double age[kLanes], sqrt_reduced_mass[kLanes], slipping[kLanes];
-  alignas(64) double force[3][kLanes], torque_first[3][kLanes], torque_second[3][kLanes];
-  alignas(64) double overlap[kLanes], energy[kLanes];
+  alignas(64) double spring[3][kCapacity], normal[3][kCapacity];
+  alignas(64) double age[kCapacity], sqrt_reduced_mass[kCapacity], slipping[kCapacity];
+  alignas(64) double force[3][kCapacity], torque_first[3][kCapacity], torque_second[3][kCapacity];
+  alignas(64) double overlap[kCapacity], energy[kCapacity];
 
-  bool full() const { return size == kLanes; }
-  // Writes a pair into lane k (k < kLanes), which counts once size is past it.
+  bool full() const { return size >= kLanes; }
+  // Writes a pair into lane k (k < kCapacity), which counts once size is past it.
   void set(int k, const Vec3 &rho_12, int i1, int i2, bool second_p, int param_index,
            int history_slot)
   {
@@ -144,9 +149,48 @@ void ssdem_batch_eval(const SsdemTerms &terms, SsdemBatch &batch, const SsdemSph
                       const SsdemParams *params, const SsdemHistory *history, double dt,
                       bool update_history);
 
-// The builds of the batched law this CPU runs, narrowest first ("generic", "x86-64-v3",
-// "x86-64-v4"; all give the same results), the one ssdem_batch_eval runs (the widest, or the
-// environment's PKDDEM_BATCH_BUILD), and a switch to another (false: not one this CPU runs).
+// The engine's half neighbor list, flat (LAMMPS's layout): the neighbors of particle
+// ilist[ii] are firstneigh[ilist[ii]][0 .. numneigh[ilist[ii]]), each a particle index in the
+// bits of index_mask.
+struct SsdemNeighborList {
+  int inum = 0;
+  const int *ilist = nullptr;
+  const int *numneigh = nullptr;
+  int *const *firstneigh = nullptr;
+  int index_mask = ~0;
+};
+
+// What the scan of a neighbor list reads of each particle (flat arrays: x has 3 values per
+// particle), and the contacts' history: the jj-th neighbor of ilist[ii] has the slot
+// first_slot[ii] + jj, and touching[slot] is 1 while the pair is in contact. Without history
+// (first_slot null) a pair's slot is its jj.
+struct SsdemScanArrays {
+  const double *x = nullptr;
+  const double *radius = nullptr;
+  const int *type = nullptr;
+  int type_row = 0;    // a pair's parameter index: type[i] * type_row + type[j]
+  // the particles' IDs, in one of two widths: the lower ID of a pair is the law's p
+  const std::int32_t *id32 = nullptr;
+  const std::int64_t *id64 = nullptr;
+  const int *first_slot = nullptr;
+  unsigned char *touching = nullptr;
+  SsdemHistory *slots = nullptr;
+};
+
+// Receives a block of pairs to evaluate and add to the particles; it leaves the block as it is
+// (the scan empties it).
+using SsdemBatchSink = void (*)(void *context, SsdemBatch &batch);
+
+// Lists the list's overlapping pairs in batch, in the list's order (first: ilist[ii]), and
+// hands the batch to sink each time it holds at least kLanes pairs, and at the end if it holds
+// any. A contact that has ended since the last scan gets its history slot cleared.
+void ssdem_batch_scan(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
+                      SsdemBatch &batch, SsdemBatchSink sink, void *context);
+
+// The builds of the batched law and scan this CPU runs, narrowest first ("generic",
+// "x86-64-v3", "x86-64-v4"; all give the same results), the one ssdem_batch_eval and
+// ssdem_batch_scan run (the widest, or the environment's PKDDEM_BATCH_BUILD), and a switch
+// to another (false: not one this CPU runs).
 std::vector<std::string> ssdem_batch_builds();
 const char *ssdem_batch_build();
 bool use_ssdem_batch_build(const std::string &name);

@@ -8,25 +8,32 @@ namespace pkddem {
 #define PKDDEM_BATCH_ARGS                                                                     \
   const SsdemTerms &, SsdemBatch &, const SsdemSphereArrays &, const SsdemParams *,          \
       const SsdemHistory *, double, bool
+#define PKDDEM_SCAN_ARGS                                                                      \
+  const SsdemNeighborList &, const SsdemScanArrays &, SsdemBatch &, SsdemBatchSink, void *
 void ssdem_batch_eval_generic(PKDDEM_BATCH_ARGS);
+void ssdem_batch_scan_generic(PKDDEM_SCAN_ARGS);
 #if PKDDEM_BATCH_X86
 void ssdem_batch_eval_x86_64_v3(PKDDEM_BATCH_ARGS);
+void ssdem_batch_scan_x86_64_v3(PKDDEM_SCAN_ARGS);
 void ssdem_batch_eval_x86_64_v4(PKDDEM_BATCH_ARGS);
+void ssdem_batch_scan_x86_64_v4(PKDDEM_SCAN_ARGS);
 #endif
 
 namespace {
 using BatchFn = void (*)(PKDDEM_BATCH_ARGS);
+using ScanFn = void (*)(PKDDEM_SCAN_ARGS);
 
 struct Build {
   const char *name;
   BatchFn eval;
+  ScanFn scan;
 };
 
 // the builds this CPU runs, narrowest first
 const std::vector<Build> &runnable_builds()
 {
   static const std::vector<Build> builds = [] {
-    std::vector<Build> b{{"generic", &ssdem_batch_eval_generic}};
+    std::vector<Build> b{{"generic", &ssdem_batch_eval_generic, &ssdem_batch_scan_generic}};
 #if PKDDEM_BATCH_X86
     __builtin_cpu_init();
     const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
@@ -34,8 +41,8 @@ const std::vector<Build> &runnable_builds()
     const bool v4 = v3 && __builtin_cpu_supports("avx512f") &&
         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
         __builtin_cpu_supports("avx512bw");
-    if (v3) b.push_back({"x86-64-v3", &ssdem_batch_eval_x86_64_v3});
-    if (v4) b.push_back({"x86-64-v4", &ssdem_batch_eval_x86_64_v4});
+    if (v3) b.push_back({"x86-64-v3", &ssdem_batch_eval_x86_64_v3, &ssdem_batch_scan_x86_64_v3});
+    if (v4) b.push_back({"x86-64-v4", &ssdem_batch_eval_x86_64_v4, &ssdem_batch_scan_x86_64_v4});
 #endif
     return b;
   }();
@@ -69,6 +76,12 @@ void ssdem_batch_eval(const SsdemTerms &terms, SsdemBatch &batch, const SsdemSph
                       bool update_history)
 {
   current_build()->eval(terms, batch, spheres, params, history, dt, update_history);
+}
+
+void ssdem_batch_scan(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
+                      SsdemBatch &batch, SsdemBatchSink sink, void *context)
+{
+  current_build()->scan(list, arrays, batch, sink, context);
 }
 
 const char *ssdem_batch_build() { return current_build()->name; }
