@@ -10,8 +10,12 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
+#include "output.h"
+#include "update.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 using namespace LAMMPS_NS;
@@ -19,7 +23,8 @@ using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), drift(nullptr),
-    end_vel{nullptr, nullptr}, latest(0), comm_drift(false)
+    end_vel{nullptr, nullptr}, latest(0), drift_every_step(true), drift_kept(true),
+    comm_drift(false)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
@@ -114,7 +119,9 @@ void FixSsdemState::post_run() { save_history(); }
    Setup: an atom whose velocity is still the one recorded at the end of the last step (a
    run break, or read_restart) has the last step's drift velocity and end_before(), from
    which the setup forces are the last step's; any other atom (a first run, velocities set
-   between runs) takes its velocity as it is for both, so that its prediction is v itself.
+   between runs, a run stopped before its last step by fix halt or a timeout, where the drift
+   velocities were not kept) takes its velocity as it is for both, so that its prediction is
+   v itself.
 ------------------------------------------------------------------------- */
 
 void FixSsdemState::copy_velocity(const double *v, const double *omega, double *to)
@@ -152,7 +159,7 @@ void FixSsdemState::setup_pre_force(int)
   double **v = atom->v, **omega = atom->omega;
   double **end = end_latest(), **before = end_before();
   for (int i = 0; i < atom->nlocal; i++) {
-    const bool continues = std::equal(v[i], v[i] + 3, end[i]) &&
+    const bool continues = !std::isnan(drift[i][0]) && std::equal(v[i], v[i] + 3, end[i]) &&
         std::equal(omega[i], omega[i] + 3, end[i] + 3);
     if (!continues) {
       copy_velocity(v[i], omega[i], drift[i]);
@@ -171,11 +178,39 @@ void FixSsdemState::setup(int)
     copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], end_latest()[0]);
 }
 
+#if PKDDEM_LIGGGHTS    // (its Output keeps the restart steps private: kept at every step)
+void FixSsdemState::init() { drift_every_step = true; }
+
+bool FixSsdemState::drift_needed() const { return true; }
+#else
+void FixSsdemState::init()
+{
+  drift_every_step = !modify->get_compute_by_style("^pair/local").empty();
+}
+
+// whether a later setup or single() may repeat this step's forces (the same on every rank)
+bool FixSsdemState::drift_needed() const
+{
+  const bigint step = update->ntimestep;
+  return drift_every_step || step == update->laststep ||
+      (output->restart_flag && output->next_restart == step);
+}
+#endif
+
 void FixSsdemState::pre_force(int)
 {
   if (!predicts()) return;
-  // kept for a later setup only: this step's forces read the drift velocities from atom->v
-  if (atom->nlocal > 0) copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], drift[0]);
+  // kept for a later setup or single() only: this step's forces read the drift velocities
+  // from atom->v
+  const int nlocal = atom->nlocal;
+  if (drift_needed()) {
+    if (nlocal > 0) copy_velocities(nlocal, atom->v[0], atom->omega[0], drift[0]);
+    drift_kept = true;
+  } else if (drift_kept) {
+    if (nlocal > 0)
+      std::fill(drift[0], drift[0] + NV * nlocal, std::numeric_limits<double>::quiet_NaN());
+    drift_kept = false;
+  }
   comm_drift = false;
   pkdcompat::forward_comm(comm, this, NV);
 }

@@ -27,6 +27,10 @@ class FixSsdemState : public Fix {
   // v(t+h) = 2 v(t+h/2) - v(t) from the drift velocity v(t+h/2) (atom->v) and end_latest();
   // a run's setup repeats the last evaluation from drift and end_before(). The two end
   // records swap roles at each step's end: one copy per step, none for the prediction.
+  // `drift` is only kept at the steps whose forces a later setup or single() may repeat (a
+  // run's last step, steps that write restart files, every step while a compute pair/local
+  // exists); after any other force evaluation it holds NaN, and a setup then starts the
+  // prediction afresh.
   static constexpr int NV = 6;
 
   FixSsdemState(class LAMMPS *, int, char **);
@@ -65,6 +69,7 @@ class FixSsdemState : public Fix {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
 #endif
+  void init() override;
   void pre_force(int) override;
   void end_of_step() override;
   void post_run() override;
@@ -93,8 +98,11 @@ class FixSsdemState : public Fix {
   void record_end_velocities();
   int pack_velocities(int, double *) const;
   int unpack_velocities(int, const double *);
+  bool drift_needed() const;
   double **end_vel[2];
   int latest;         // which of end_vel is the last step's end (the same on every rank)
+  bool drift_every_step;    // a compute pair/local may call single() after any step
+  bool drift_kept;          // drift holds the last force evaluation's velocities (else NaN)
   bool comm_drift;    // forward_comm() sends drift and end_before(), else end_latest() only
   static void copy_velocity(const double *v, const double *omega, double *to);
 };

@@ -13,9 +13,11 @@ Checks
 2. The same comparison is sensitive to history: resetting the history once midway, or running
    without friction, changes the final positions by orders of magnitude more than 1 vs 2 ranks.
 3. Restart round trip on 1 and 2 ranks: run 2N, vs run N + write_restart + a new process that
-   does read_restart + run N: same final positions and velocities.
+   does read_restart + run N: same final positions and velocities; also from the file the
+   restart command writes at step N of the 2N-step run.
 """
 
+import math
 import sys
 from pathlib import Path
 
@@ -235,13 +237,29 @@ def round_trip(mus, tag):
         second = pkdtest.run(RESTART_READ.format(newton="on", comm="", n=n),
                              f"restart{tag}_b_{np_}", nprocs=np_)
         d = max_diff(a, read_dump(second.workdir / "final.dump"), keys)
+        # (c) the restart file written at step N by the restart command, in the middle of
+        # the 2N-step run (a step that is not a run's last, where the state fix must keep the
+        # drift velocities the file needs)
+        mid = pkdtest.run(deck(body="restart {n} mid.*.restart\nrun {n2}\n".replace(
+            "{n2}", str(2 * n)), n=n, mus=mus), f"restart{tag}_mid_{np_}", nprocs=np_)
+        (pkdtest.WORK / f"restart{tag}_midb_{np_}").mkdir(parents=True, exist_ok=True)
+        (pkdtest.WORK / f"restart{tag}_midb_{np_}" / "half.restart").write_bytes(
+            (mid.workdir / f"mid.{n}.restart").read_bytes())
+        third = pkdtest.run(RESTART_READ.format(newton="on", comm="", n=n),
+                            f"restart{tag}_midb_{np_}", nprocs=np_)
+        d_mid = max_diff(a, read_dump(third.workdir / "final.dump"), keys)
         # Tolerance POS_TOL, as for the rank count: the restarted run (and the run after a
         # break) rebuilds its neighbor lists at step N where the continuous one did not, so
         # the contact forces are summed in another order from there on: round-off, grown over
         # N steps; measured for this system, 1 vs 2 ranks and atom sorting on vs off (pure
         # summation-order changes) differ by 1e-12..1e-14 after 4000 steps. Positions ~1..8,
         # velocities ~1: 1e-10 absolute is ~1e-11 relative.
-        notes.append(f"{np_} ranks: restart {d:.1e}, run break {d_brk:.1e}")
+        notes.append(f"{np_} ranks: restart {d:.1e}, mid-run restart {d_mid:.1e}, "
+                     f"run break {d_brk:.1e}")
+        if d_mid > POS_TOL:
+            failures.append(f"{np_} ranks: the restart file written by 'restart {n}' during "
+                            f"the 2N-step run continues {d_mid:.3g} away from it (tolerance "
+                            f"{POS_TOL:g})")
         if d_brk > POS_TOL:
             failures.append(f"{np_} ranks: 'run {n}; run {n}' differs from 'run {2 * n}' by "
                             f"{d_brk:.3g} (tolerance {POS_TOL:g}): a run break is not "
@@ -312,7 +330,31 @@ def test_restart_round_trip_frictionless():
     return "; ".join(notes)
 
 
+def test_run_after_fix_halt():
+    """A run that fix halt stops before its last step has not kept the drift velocities of
+    its last force evaluation (the state fix keeps them only where a later setup is known to
+    need them): the next run's setup starts the prediction afresh, as a first run does, which
+    changes one step's dashpot forces by O(h a C_n). The continuation must be finite and
+    stay far closer to the uninterrupted run than losing the contact history does
+    (test_history_sensitivity: ~7e-3): below 1e-5 (measured: 3.5e-10)."""
+    half = N_STEPS // 2
+    full = read_dump(reference_1rank().workdir / "final.dump")
+    body = (f"variable stop equal step>={half}\n"
+            "fix halt all halt 1 v_stop == 1 error continue\n"
+            f"run {N_STEPS}\n"
+            "unfix halt\n"
+            f"run {N_STEPS - half}\n")
+    run = pkdtest.run(deck(body=body), "par_halt")
+    assert "Fix halt condition" in run.output, "fix halt did not stop the run"
+    halted = read_dump(run.workdir / "final.dump")
+    keys = ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
+    assert all(math.isfinite(a[k]) for a in halted.values() for k in keys), "NaN after halt"
+    d = max_diff(full, halted, keys)
+    assert d < 1e-5, f"run after fix halt differs from the uninterrupted run by {d:.3g}"
+    return f"differs by {d:.1e} from the uninterrupted run"
+
+
 if __name__ == "__main__":
     pkdtest.main([test_rank_count_invariance, test_history_sensitivity, test_restart_round_trip,
                   test_restart_round_trip_frictionless,
-                  test_restart_with_contacts_on_one_rank_only])
+                  test_restart_with_contacts_on_one_rank_only, test_run_after_fix_halt])

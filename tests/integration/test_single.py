@@ -38,7 +38,7 @@ dump            c all local 1 contacts.txt c_e[1] c_e[2] c_c[*]
 dump            a all custom 1 atoms.txt id fx fy fz tqx tqy tqz
 dump_modify     a sort id format float %.17g
 dump_modify     c format float %.17g
-run             1                   # snapshots at the setup and after a regular step
+run             2                   # snapshots at the setup, after a step and after the last
 """
 
 
@@ -77,12 +77,13 @@ def check_snapshot(contacts, atoms):
 
 
 def contacts_sum_to_atom_forces_and_torques():
-    # at a run's setup and after a regular step (where single() must use the drift and
-    # predicted velocities the step's forces used, not the end-of-step ones)
+    # at a run's setup and after two steps (where single() must use the drift and predicted
+    # velocities the step's forces used, not the end-of-step ones): the first is not the
+    # run's last, after which the state fix keeps those only for a compute pair/local
     run = pkdtest.run(DECK, "single")
     contacts = read_dumps(run.workdir / "contacts.txt")
     atoms = read_dumps(run.workdir / "atoms.txt")
-    assert len(contacts) == len(atoms) == 2
+    assert len(contacts) == len(atoms) == 3
     counts = [check_snapshot(c, a) for c, a in zip(contacts, atoms)]
     return f"{counts} contacts"
 
