@@ -267,8 +267,9 @@ inline void allow_energy_contribution(Fix *) {}
 inline void set_finite_cutoff(Pair *) {}
 
 // LIGGGHTS's granular (size-based) lists follow the global newton setting only: with 'newton
-// off' a granular list, else a half list with newton off (type-based cutoffs).
-inline void request_newton_off_size_list(Neighbor *neighbor, Pair *pair, Force *force)
+// off' a granular list, else a half list with newton off (type-based cutoffs). Never a newton
+// list (false): the contact history would need a reverse communication LIGGGHTS 3.8 lacks.
+inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
 {
   const int irequest = neighbor->request(pair);    // (it may move the array of requests)
   NeighRequest *request = neighbor->requests[irequest];
@@ -278,7 +279,10 @@ inline void request_newton_off_size_list(Neighbor *neighbor, Pair *pair, Force *
   } else {
     request->newton = 2;
   }
+  return false;
 }
+
+inline void reverse_comm_variable(Comm *, Fix *) {}    // (no newton lists: never called)
 
 // atom callbacks are numbered; the exchange buffer is sized by the largest a fix ever asked
 // for; forward_comm_fix sends the fix's comm_forward values per atom

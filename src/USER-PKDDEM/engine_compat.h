@@ -18,6 +18,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
 #include "lammps.h"
 #include "fix.h"
 #include "modify.h"
@@ -66,11 +67,16 @@ inline void allow_energy_contribution(Fix *fix) { fix->energy_global_flag = 1; }
 // the pair's cutoff depends on the atoms' finite sizes
 inline void set_finite_cutoff(Pair *pair) { pair->finitecutflag = 1; }
 
-// a size-based (granular) neighbor list with newton off: every pair of owned atoms, once
-inline void request_newton_off_size_list(Neighbor *neighbor, Pair *pair, Force *)
+// a size-based (granular) neighbor list with the run's newton setting; true if it is a newton
+// list (a pair of an owned atom and a ghost is listed on one of the two ranks only)
+inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
 {
-  neighbor->add_request(pair, NeighConst::REQ_SIZE | NeighConst::REQ_NEWTON_OFF);
+  neighbor->add_request(pair, NeighConst::REQ_SIZE);
+  return force->newton_pair != 0;
 }
+
+// reverse communication of a fix's data of any size per atom
+inline void reverse_comm_variable(Comm *comm, Fix *fix) { comm->reverse_comm_variable(fix); }
 
 // per-atom arrays of a fix: the atom callbacks, the most values one migrating atom sends, and
 // forward communication of `size` values per atom

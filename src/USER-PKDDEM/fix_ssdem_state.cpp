@@ -82,7 +82,12 @@ bool FixSsdemState::predicts() const
 void FixSsdemState::save_history()
 {
   if (!keeps_history()) return;
-  pair->save_history(store);
+  // a newton list holds each contact with a ghost on one rank only: the ghost's entry goes
+  // to its owner (collective: every rank makes the same choice), which then holds both atoms'
+  if (pair->save_history(store)) {
+    pkdcompat::reverse_comm_variable(comm, this);
+    for (int i = pair->listed_nlocal(); i < store.size(); i++) store.clear(i);
+  }
   // the most one atom sends when it migrates
   pkdcompat::set_maxexchange(this, comm, 3 * NV + store.max_packed_size(atom->nlocal));
 }
@@ -218,6 +223,13 @@ void FixSsdemState::pre_force(int)
 void FixSsdemState::end_of_step()
 {
   if (predicts()) record_end_velocities();
+#if !PKDDEM_LIGGGHTS
+  // a restart file is written after this step: the history is saved here, on every rank (its
+  // newton-list form communicates), not in the first per-atom query of the file's writer
+  if (keeps_history() && pair->history_is_newer() && output->restart_flag &&
+      output->next_restart == update->ntimestep)
+    save_history();
+#endif
 }
 
 int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
@@ -248,6 +260,28 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
     }
   }
 }
+
+#if !PKDDEM_LIGGGHTS
+int FixSsdemState::pack_reverse_comm_size(int n, int first)
+{
+  int size = 0;
+  for (int i = first; i < first + n; i++) size += store.packed_size(i);
+  return size;
+}
+
+int FixSsdemState::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) m += store.pack(i, buf + m);
+  return m;
+}
+
+void FixSsdemState::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) m += store.append(list[k], buf + m);
+}
+#endif
 
 /* ---------------------------------------------------------------------- */
 

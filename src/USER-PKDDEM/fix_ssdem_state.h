@@ -68,6 +68,10 @@ class FixSsdemState : public Fix {
   void min_post_neighbor() override { post_neighbor(); }
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  // a newton list's ghost history entries, to their owners
+  int pack_reverse_comm_size(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 #endif
   void init() override;
   void pre_force(int) override;

@@ -266,9 +266,11 @@ void PairSSDEM::init_style()
 #endif
   contact_mass = atom->rmass;
 
-  // Our own newton-off list: each rank computes every contact of its owned atoms, so the
-  // contact history is complete on every owner and never needs reverse communication.
-  pkdcompat::request_newton_off_size_list(neighbor, this, force);
+  // With newton on, a contact of an owned atom and a ghost is computed on one of their two
+  // ranks, whose ghost forces LAMMPS sends back; the state fix then sends the ghost's share
+  // of the contact history to its owner at each re-neighboring. With newton off, each rank
+  // computes every contact of its owned atoms.
+  newton_list = pkdcompat::request_size_list(neighbor, this, force);
   slots_built_at = -1;
   overlap_warnings = 0;
   worst_warned_overlap = overlap_warn / 1.25;
@@ -458,7 +460,8 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
     const double rmin = std::min(spheres.radius[i], spheres.radius[j]);
     if (b.overlap[k] > overlap_warn * rmin) overlap_alarm(i, j, b.overlap[k], rmin);
 
-    // i is owned; j, owned or a ghost, gets its share only where owned (newton off)
+    // i is owned; j, owned or a ghost, gets its share where owned, or with a newton list
+    // (LAMMPS adds a ghost's forces to its owner's)
     const Vec3 force = b.force_on_first(k), ti = b.torque_on_first(k);
     f[3 * i] += force.x;
     f[3 * i + 1] += force.y;
@@ -466,7 +469,7 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
     torque[3 * i] += ti.x;
     torque[3 * i + 1] += ti.y;
     torque[3 * i + 2] += ti.z;
-    if (j < nlocal) {
+    if (newton_list || j < nlocal) {
       const Vec3 tj = b.torque_on_second(k);
       f[3 * j] -= force.x;
       f[3 * j + 1] -= force.y;
@@ -476,7 +479,7 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
       torque[3 * j + 2] += tj.z;
     }
     if (evflag)
-      ev_tally_xyz(i, j, nlocal, 0, b.energy[k], 0.0, force.x, force.y, force.z,
+      ev_tally_xyz(i, j, nlocal, newton_list, b.energy[k], 0.0, force.x, force.y, force.z,
                    -b.rho[0][k], -b.rho[1][k], -b.rho[2][k]);
   }
   b.size = 0;
@@ -527,6 +530,8 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
   }
   slots.assign(first_slot[inum], SsdemHistory());
   touching.assign(first_slot[inum], 0);
+  nlocal_listed = atom->nlocal;
+  nall_listed = atom->nlocal + atom->nghost;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int *jlist = list->firstneigh[i];
@@ -542,12 +547,13 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
   slots_built_at = list_generation();
 }
 
-void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
+bool PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
 {
   // slots of an older list than the current one: the store is already the only record
-  if (slots_built_at != list_generation()) return;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) store.clear(i);
+  if (slots_built_at != list_generation()) return false;
+  // (the atom counts of the list's build: a fix may have added atoms since)
+  const int nlocal = nlocal_listed;
+  for (int i = 0; i < (newton_list ? nall_listed : nlocal); i++) store.clear(i);
   history_dirty = false;
 
   const tagint *tag = atom->tag;
@@ -561,9 +567,10 @@ void PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
       const int j = jlist[jj] & NEIGHMASK;
       h.pack(values);
       store.add(i, tag[j], values);
-      if (j < nlocal) store.add(j, tag[i], values);
+      if (newton_list || j < nlocal) store.add(j, tag[i], values);
     }
   }
+  return newton_list;
 }
 
 const SsdemHistory *PairSSDEM::history_of(int i, int j) const

@@ -55,8 +55,11 @@ class PairSSDEM : public Pair {
 
   // Contact history between the neighbor list's per-pair slots and the per-atom store
   // (called by FixSsdemState around neighbor builds, atom migration and restarts).
+  // save_history returns true when it also wrote ghosts' entries (a newton list), which the
+  // caller must send to their owners; atoms from listed_nlocal() on have no entries of their own
   void load_history(pkddem::ContactHistoryStore &);
-  void save_history(pkddem::ContactHistoryStore &);
+  bool save_history(pkddem::ContactHistoryStore &);
+  int listed_nlocal() const { return nlocal_listed; }
   bool history_is_newer() const { return history_dirty; }
   bool terms_need_history() const { return terms.history(); }
   bool terms_need_prediction() const
@@ -134,6 +137,8 @@ class PairSSDEM : public Pair {
   std::vector<int> first_slot;       // per ilist position, size inum + 1
   std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1
   bigint slots_built_at;    // list_generation() when the slots were filled
+  int nlocal_listed = 0, nall_listed = 0;    // atom counts when the slots were filled
+  bool newton_list = false;    // a newton list: contacts with ghosts on one rank only
   bigint list_generation() const;    // counts neighbor-list builds
   bool history_dirty;
   mutable int overlap_warnings;

@@ -36,6 +36,13 @@ int ContactHistoryStore::unpack(int i, const double *buf)
   return 1 + n;
 }
 
+int ContactHistoryStore::append(int i, const double *buf)
+{
+  const int n = static_cast<int>(buf[0]) * stride();
+  lists_[i].insert(lists_[i].end(), buf + 1, buf + 1 + n);
+  return 1 + n;
+}
+
 int ContactHistoryStore::max_packed_size(int n) const
 {
   int most = 1;

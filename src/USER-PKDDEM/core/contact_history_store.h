@@ -32,6 +32,7 @@ class ContactHistoryStore {
   int packed_size(int i) const { return 1 + static_cast<int>(lists_[i].size()); }
   int pack(int i, double *buf) const;
   int unpack(int i, const double *buf);    // returns the number of doubles read
+  int append(int i, const double *buf);    // unpack, after i's own entries
   int max_packed_size(int n) const;        // over particles 0..n-1
 
  private:
