@@ -433,9 +433,11 @@ void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
   else
     arrays.id32 = reinterpret_cast<const std::int32_t *>(atom->tag);
   if (kHistory) {
-    arrays.first_slot = first_slot.data();
+    arrays.first_entry = first_entry.data();
     arrays.touching = touching.data();
+    arrays.slot_of = slot_of.data();
     arrays.slots = slots.data();
+    arrays.slots_used = &slots_used;
   }
 
   const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
@@ -521,17 +523,19 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
   const int inum = list->inum;
   const int *ilist = list->ilist;
   const tagint *tag = atom->tag;
-  first_slot.resize(inum + 1);
-  slot_of_atom.assign(atom->nlocal, -1);
-  first_slot[0] = 0;
+  first_entry.resize(inum + 1);
+  ilist_of_atom.assign(atom->nlocal, -1);
+  first_entry[0] = 0;
   for (int ii = 0; ii < inum; ii++) {
-    first_slot[ii + 1] = first_slot[ii] + list->numneigh[ilist[ii]];
-    slot_of_atom[ilist[ii]] = ii;
+    first_entry[ii + 1] = first_entry[ii] + list->numneigh[ilist[ii]];
+    ilist_of_atom[ilist[ii]] = ii;
   }
-  slots.assign(first_slot[inum], SsdemHistory());
-  touching.assign(first_slot[inum], 0);
-  nlocal_listed = atom->nlocal;
-  nall_listed = atom->nlocal + atom->nghost;
+  const int entries = first_entry[inum];
+  // (slots past slots_used are emptied when a contact takes them)
+  if (static_cast<int>(slots.size()) < entries) slots.resize(entries);
+  touching.assign(entries, 0);
+  slot_of.assign(entries, -1);
+  slots_used = 0;
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int *jlist = list->firstneigh[i];
@@ -539,11 +543,15 @@ void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
       const int j = jlist[jj] & NEIGHMASK;
       const double *values = store.find(i, tag[j]);
       if (values) {
-        slots[first_slot[ii] + jj] = SsdemHistory::unpack(values);
-        touching[first_slot[ii] + jj] = 1;
+        const int entry = first_entry[ii] + jj;
+        slots[slots_used] = SsdemHistory::unpack(values);
+        slot_of[entry] = slots_used++;
+        touching[entry] = 1;
       }
     }
   }
+  nlocal_listed = atom->nlocal;
+  nall_listed = atom->nlocal + atom->nghost;
   slots_built_at = list_generation();
 }
 
@@ -562,8 +570,10 @@ bool PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const SsdemHistory &h = slots[first_slot[ii] + jj];
-      if (!touching[first_slot[ii] + jj] || !h.in_contact()) continue;
+      const int entry = first_entry[ii] + jj;
+      if (!touching[entry]) continue;
+      const SsdemHistory &h = slots[slot_of[entry]];
+      if (!h.in_contact()) continue;
       const int j = jlist[jj] & NEIGHMASK;
       h.pack(values);
       store.add(i, tag[j], values);
@@ -577,11 +587,14 @@ const SsdemHistory *PairSSDEM::history_of(int i, int j) const
 {
   if (slots_built_at != list_generation()) return nullptr;
   for (int pass = 0; pass < 2; pass++, std::swap(i, j)) {
-    if (i >= static_cast<int>(slot_of_atom.size()) || slot_of_atom[i] < 0) continue;
-    const int ii = slot_of_atom[i];
+    if (i >= static_cast<int>(ilist_of_atom.size()) || ilist_of_atom[i] < 0) continue;
+    const int ii = ilist_of_atom[i];
     const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++)
-      if ((jlist[jj] & NEIGHMASK) == j) return &slots[first_slot[ii] + jj];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if ((jlist[jj] & NEIGHMASK) != j) continue;
+      const int slot = slot_of[first_entry[ii] + jj];
+      return slot >= 0 ? &slots[slot] : nullptr;
+    }
   }
   return nullptr;
 }
@@ -677,5 +690,6 @@ void PairSSDEM::read_restart_settings(FILE *fp)
 double PairSSDEM::memory_usage()
 {
   return Pair::memory_usage() + slots.capacity() * sizeof(SsdemHistory) +
-      (first_slot.capacity() + slot_of_atom.capacity()) * sizeof(int) + touching.capacity();
+      (first_entry.capacity() + ilist_of_atom.capacity() + slot_of.capacity()) * sizeof(int) +
+      touching.capacity();
 }

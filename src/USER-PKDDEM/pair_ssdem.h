@@ -130,12 +130,16 @@ class PairSSDEM : public Pair {
   std::unique_ptr<pkddem::SsdemBatch> batch;
   bool build_reported = false;
 
-  // contact history: one slot per neighbor-list entry, indexed by first_slot[ii] + jj
+  // contact history, per neighbor-list entry (first_entry[ii] + jj): whether it touched at the
+  // last evaluation, and its slot: the list's contacts hold the first slots, in list order,
+  // and those that form later the next ones (core/ssdem_batch.h, SsdemScanArrays)
   FixSsdemState *fix_state;
-  std::vector<pkddem::SsdemHistory> slots;
-  std::vector<unsigned char> touching;    // per slot: in contact at the last evaluation
-  std::vector<int> first_slot;       // per ilist position, size inum + 1
-  std::vector<int> slot_of_atom;     // per local atom: its ilist position, or -1
+  std::vector<pkddem::SsdemHistory> slots;    // room for one per entry
+  int slots_used = 0;
+  std::vector<unsigned char> touching;
+  std::vector<int> slot_of;          // per entry, or -1
+  std::vector<int> first_entry;      // per ilist position, size inum + 1
+  std::vector<int> ilist_of_atom;    // per local atom: its ilist position, or -1
   bigint slots_built_at;    // list_generation() when the slots were filled
   int nlocal_listed = 0, nall_listed = 0;    // atom counts when the slots were filled
   bool newton_list = false;    // a newton list: contacts with ghosts on one rank only

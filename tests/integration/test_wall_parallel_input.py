@@ -508,12 +508,13 @@ def test_restart_round_trip():
                                                                   slip.items()}
     assert max(median.values()) < 0.01, f"wall contacts slide at step N: median slip {median}"
     # The bed leans on the cylinder under the tilted gravity, Janssen-like. How much its
-    # friction carries is statically indeterminate: measured 2.9% and 0.5% of the weight on two
-    # builds of the bed that differ only by round-off in the settling run (from one bed, the two
-    # builds agree to 1e-11). A frictionless cylinder would carry nothing (round-off, ~1e-16), so
-    # 0.1% says that its contacts hold tangential springs that the restart must carry.
-    assert cyl_lift > 0.001 * weight, (f"the cylinder's friction carries only {cyl_lift:.3g} "
-                                       f"of the weight {weight:.3g}")
+    # friction carries, and even in which direction, is statically indeterminate: measured
+    # +2.9%, +0.5% and -0.8% of the weight on three builds of the bed that differ only by
+    # round-off in the settling run (from one bed, the builds agree to 1e-11). A frictionless
+    # cylinder would carry nothing (round-off, ~1e-16), so 0.1% either way says that its
+    # contacts hold tangential springs that the restart must carry.
+    assert abs(cyl_lift) > 0.001 * weight, (f"the cylinder's friction carries only "
+                                            f"{cyl_lift:.3g} of the weight {weight:.3g}")
 
     # sensitivity: the restart with one wall fix under another ID: LAMMPS does not give it the
     # history stored under the old ID, so its springs start from zero at step N

@@ -216,18 +216,20 @@ namespace {
 // in a shuffled order, lists of every length from 0 to about 20, each entry with LAMMPS's
 // special-bond bits set above the index), shuffled IDs, three types, and a history whose
 // touching flags say some pairs touched at the last scan: some still touch, others have
-// separated.
+// separated. The contacts hold slots in a shuffled order; some entries that do not touch have
+// one from an earlier contact, the others none yet.
 struct ListScene {
   int count = 0;
   std::vector<double> x, radius;
   std::vector<int> type;
   std::vector<std::int64_t> id64;
   std::vector<std::int32_t> id32;
-  std::vector<int> ilist, numneigh, first_slot;
+  std::vector<int> ilist, numneigh, first_entry, slot_of;
   std::vector<std::vector<int>> neighbors;
   std::vector<int *> firstneigh;
   std::vector<unsigned char> touching;
   std::vector<SsdemHistory> slots;
+  int slots_used = 0;
   static constexpr int kIndexMask = 0x1FFFFFFF;
 
   SsdemNeighborList list()
@@ -252,9 +254,11 @@ struct ListScene {
     else
       a.id32 = id32.data();
     if (history) {
-      a.first_slot = first_slot.data();
+      a.first_entry = first_entry.data();
       a.touching = touching.data();
+      a.slot_of = slot_of.data();
       a.slots = slots.data();
+      a.slots_used = &slots_used;
     }
     return a;
   }
@@ -295,21 +299,34 @@ ListScene make_list_scene(unsigned seed)
   std::shuffle(s.ilist.begin(), s.ilist.end(), rng);
   s.numneigh.resize(s.count);
   s.firstneigh.resize(s.count);
-  int slots = 0;
+  int entries = 0;
   for (int ii = 0; ii < s.count; ii++) {
     const int i = s.ilist[ii];
     s.numneigh[i] = static_cast<int>(s.neighbors[i].size());
     s.firstneigh[i] = s.neighbors[i].data();
-    s.first_slot.push_back(slots);
-    slots += s.numneigh[i];
+    s.first_entry.push_back(entries);
+    entries += s.numneigh[i];
   }
-  s.touching.resize(slots);
-  s.slots.resize(slots);
-  for (int k = 0; k < slots; k++) {
+  s.touching.resize(entries);
+  s.slot_of.assign(entries, -1);
+  // stale values past slots_used: the scan must empty a slot it gives
+  s.slots.resize(entries);
+  for (SsdemHistory &h : s.slots) {
+    h.age = -1.0;
+    h.normal = {1.0, 0.0, 0.0};
+  }
+  std::vector<int> holders;
+  for (int k = 0; k < entries; k++) {
     s.touching[k] = u(rng) < 0.4 ? 1 : 0;
+    if (s.touching[k] || u(rng) < 0.2) holders.push_back(k);
+  }
+  std::shuffle(holders.begin(), holders.end(), rng);
+  for (int k : holders) {
+    s.slot_of[k] = s.slots_used++;
+    s.slots[s.slot_of[k]] = SsdemHistory();
     if (s.touching[k]) {
-      s.slots[k].normal = {0.0, 0.0, 1.0};
-      s.slots[k].age = 1.0 + k;
+      s.slots[s.slot_of[k]].normal = {0.0, 0.0, 1.0};
+      s.slots[s.slot_of[k]].age = 1.0 + k;
     }
   }
   return s;
@@ -346,11 +363,14 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
                      (history ? ", history" : ", no history"));
         ListScene s = make_list_scene(21);
         const std::vector<unsigned char> touching_before = s.touching;
+        const std::vector<int> slot_before = s.slot_of;
 
-        // the definition: every pair of the list in order, kept where the spheres overlap
+        // the definition: every pair of the list in order, kept where the spheres overlap;
+        // a first contact takes the next free slot
         std::vector<Listed> expected;
         std::vector<unsigned char> touching_after(s.touching.size());
-        int ended = 0;
+        std::vector<int> slot_after = s.slot_of;
+        int ended = 0, used = s.slots_used, fresh = 0;
         for (int ii = 0; ii < s.count; ii++) {
           const int i = s.ilist[ii];
           for (int jj = 0; jj < s.numneigh[i]; jj++) {
@@ -359,10 +379,16 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
                                  s.x[3 * j + 2] - s.x[3 * i + 2]};
             const double radsum = s.radius[i] + s.radius[j];
             const bool touch = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum;
-            const int slot = history ? s.first_slot[ii] + jj : jj;
+            int slot = jj;
             if (history) {
-              touching_after[slot] = touch;
-              ended += touching_before[slot] && !touch;
+              const int entry = s.first_entry[ii] + jj;
+              touching_after[entry] = touch;
+              ended += touching_before[entry] && !touch;
+              if (touch && slot_after[entry] < 0) {
+                slot_after[entry] = used++;
+                fresh++;
+              }
+              slot = slot_after[entry];
             }
             if (touch)
               expected.push_back({i, j, s.id64[j] < s.id64[i] ? 1 : 0,
@@ -397,17 +423,26 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
         EXPECT_EQ(batch.size, 0);
         if (history) {
           EXPECT_EQ(s.touching, touching_after);
-          // ended contacts lose their history; the others keep theirs
+          EXPECT_EQ(s.slot_of, slot_after);
+          EXPECT_EQ(s.slots_used, used);
+          // ended contacts lose their history, new ones start empty, the others keep theirs
           ASSERT_GT(ended, 20);
-          for (size_t k = 0; k < s.slots.size(); k++) {
+          ASSERT_GT(fresh, 20);
+          for (size_t k = 0; k < s.touching.size(); k++) {
+            if (slot_after[k] < 0) continue;
+            const SsdemHistory &h = s.slots[slot_after[k]];
             if (touching_before[k] && !touching_after[k]) {
-              EXPECT_FALSE(s.slots[k].in_contact()) << "slot " << k;
+              EXPECT_FALSE(h.in_contact()) << "entry " << k;
             } else if (touching_before[k]) {
-              EXPECT_EQ(s.slots[k].age, 1.0 + k) << "slot " << k;
+              EXPECT_EQ(h.age, 1.0 + k) << "entry " << k;
+            } else if (touching_after[k] && slot_before[k] < 0) {
+              EXPECT_FALSE(h.in_contact()) << "entry " << k;
+              EXPECT_EQ(h.age, 0.0) << "entry " << k;
             }
           }
         } else {
           EXPECT_EQ(s.touching, touching_before);
+          EXPECT_EQ(s.slot_of, slot_before);
         }
       }
     }

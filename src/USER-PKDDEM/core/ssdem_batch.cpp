@@ -160,7 +160,7 @@ constexpr std::array<EvalFn, 32> kVariants = table(std::make_integer_sequence<in
 
 // One particle i's share of the scan (the values of i in locals).
 template <class Id> struct ScanFirst {
-  int i, first_slot, param_row;
+  int i, first_entry, param_row;
   double x, y, z, radius;
   Id id;
 };
@@ -171,13 +171,21 @@ PKDDEM_HOT_INLINE ScanFirst<Id> scan_first(const SsdemNeighborList &list,
 {
   const int i = list.ilist[ii];
   return {i,
-          a.first_slot ? a.first_slot[ii] : 0,
+          a.first_entry ? a.first_entry[ii] : 0,
           a.type[i] * a.type_row,
           a.x[3 * i],
           a.x[3 * i + 1],
           a.x[3 * i + 2],
           a.radius[i],
           id[i]};
+}
+
+// A pair's first contact since the list was built: the next free slot, empty.
+PKDDEM_HOT_INLINE void give_slot(const SsdemScanArrays &a, int entry)
+{
+  const int slot = (*a.slots_used)++;
+  a.slot_of[entry] = slot;
+  a.slots[slot] = SsdemHistory();
 }
 
 // One pair at a time, without branching on which pairs touch (a branch mispredicted on a good
@@ -188,7 +196,7 @@ PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int 
                                   const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
                                   void *context)
 {
-  const bool history = a.first_slot != nullptr;
+  const bool history = a.first_entry != nullptr;
   for (int jj = 0; jj < jnum; jj++) {
     const int j = jlist[jj] & list.index_mask;
     const double delx = a.x[3 * j] - p.x;
@@ -197,10 +205,13 @@ PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int 
     const double rsq = delx * delx + dely * dely + delz * delz;
     const double radsum = p.radius + a.radius[j];
     const bool touch = rsq < radsum * radsum;
-    const int slot = p.first_slot + jj;
+    int slot = jj;
     if (history) {
-      if (a.touching[slot] & !touch) a.slots[slot] = SsdemHistory();    // a contact that ended
-      a.touching[slot] = touch;
+      const int entry = p.first_entry + jj;
+      if (a.touching[entry] & !touch) a.slots[a.slot_of[entry]] = SsdemHistory();    // ended
+      a.touching[entry] = touch;
+      if (touch & (a.slot_of[entry] < 0)) give_slot(a, entry);    // (rare: new contacts)
+      slot = a.slot_of[entry];
     }
     b.set(lanes, Vec3(delx, dely, delz), p.i, j, id[j] < p.id, p.param_row + a.type[j], slot);
     lanes += touch;
@@ -237,7 +248,7 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
                                   const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
                                   void *context)
 {
-  const bool history = a.first_slot != nullptr;
+  const bool history = a.first_entry != nullptr;
   const __m512d xi = _mm512_set1_pd(p.x), yi = _mm512_set1_pd(p.y), zi = _mm512_set1_pd(p.z);
   const __m512d radi = _mm512_set1_pd(p.radius);
   const __m256i index_mask = _mm256_set1_epi32(list.index_mask);
@@ -257,19 +268,26 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
         _mm512_add_pd(radi, _mm512_mask_i32gather_pd(zero, live, j, a.radius, 8));
     const __mmask8 touch =
         _mm512_mask_cmp_pd_mask(live, rsq, _mm512_mul_pd(radsum, radsum), _CMP_LT_OQ);
-    const int slot = p.first_slot + jj;
+    __m256i slots = _mm256_add_epi32(iota, _mm256_set1_epi32(jj));
     if (history) {
-      unsigned char *flags = a.touching + slot;
+      const int entry = p.first_entry + jj;
+      unsigned char *flags = a.touching + entry;
       const __m128i was = _mm_maskz_loadu_epi8(live, flags);
       unsigned ended = _mm_test_epi8_mask(was, was) & live & ~touch;
-      for (; ended; ended &= ended - 1) a.slots[slot + __builtin_ctz(ended)] = SsdemHistory();
+      for (; ended; ended &= ended - 1)
+        a.slots[a.slot_of[entry + __builtin_ctz(ended)]] = SsdemHistory();
       _mm_mask_storeu_epi8(flags, live, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
+      slots = _mm256_maskz_loadu_epi32(live, a.slot_of + entry);
+      unsigned fresh = _mm256_mask_cmplt_epi32_mask(touch, slots, _mm256_setzero_si256());
+      if (fresh) {    // (rare: new contacts)
+        for (; fresh; fresh &= fresh - 1) give_slot(a, entry + __builtin_ctz(fresh));
+        slots = _mm256_maskz_loadu_epi32(live, a.slot_of + entry);
+      }
     }
     const __m256i types = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, j, a.type, 4);
     const __m256i param = _mm256_add_epi32(types, _mm256_set1_epi32(p.param_row));
     const __m256i second_p =
         _mm256_maskz_mov_epi32(id_below(id, j, live, p.id), _mm256_set1_epi32(1));
-    const __m256i slots = _mm256_add_epi32(iota, _mm256_set1_epi32(slot));
     _mm512_storeu_pd(&b.rho[0][lanes], _mm512_maskz_compress_pd(touch, delx));
     _mm512_storeu_pd(&b.rho[1][lanes], _mm512_maskz_compress_pd(touch, dely));
     _mm512_storeu_pd(&b.rho[2][lanes], _mm512_maskz_compress_pd(touch, delz));

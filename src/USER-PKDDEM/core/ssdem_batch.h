@@ -161,9 +161,13 @@ struct SsdemNeighborList {
 };
 
 // What the scan of a neighbor list reads of each particle (flat arrays: x has 3 values per
-// particle), and the contacts' history: the jj-th neighbor of ilist[ii] has the slot
-// first_slot[ii] + jj, and touching[slot] is 1 while the pair is in contact. Without history
-// (first_slot null) a pair's slot is its jj.
+// particle), and the contacts' history. The jj-th neighbor of ilist[ii] is the list's entry
+// first_entry[ii] + jj; touching[entry] is 1 while the pair is in contact, and slot_of[entry]
+// is the slot in `slots` its history has had since the pair first touched (-1: none yet). A
+// pair that touches for the first time since the list was built gets the slot *slots_used,
+// emptied, and *slots_used grows by one: the slots hold the contacts only, in the order they
+// formed (the engine gives each list's old contacts theirs in list order), and need room for
+// one per entry. Without history (first_entry null) a pair's slot is its jj.
 struct SsdemScanArrays {
   const double *x = nullptr;
   const double *radius = nullptr;
@@ -172,9 +176,11 @@ struct SsdemScanArrays {
   // the particles' IDs, in one of two widths: the lower ID of a pair is the law's p
   const std::int32_t *id32 = nullptr;
   const std::int64_t *id64 = nullptr;
-  const int *first_slot = nullptr;
+  const int *first_entry = nullptr;
   unsigned char *touching = nullptr;
+  int *slot_of = nullptr;
   SsdemHistory *slots = nullptr;
+  int *slots_used = nullptr;
 };
 
 // Receives a block of pairs to evaluate and add to the particles; it leaves the block as it is
