@@ -16,14 +16,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), drift(nullptr),
-    end_vel{nullptr, nullptr}, latest(0), drift_every_step(true), drift_kept(true),
+    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), latest(0), drift_every_step(true), drift_kept(true),
     comm_drift(false)
 {
   if (narg != 3)
@@ -50,9 +51,10 @@ FixSsdemState::~FixSsdemState()
 {
   atom->delete_callback(id, pkdcompat::ATOM_GROW);
   atom->delete_callback(id, pkdcompat::ATOM_RESTART);
-  memory->destroy(drift);
-  memory->destroy(end_vel[0]);
-  memory->destroy(end_vel[1]);
+  for (VelocityRecord *r : {&drift, &end_vel[0], &end_vel[1]}) {
+    memory->destroy(r->v);
+    memory->destroy(r->omega);
+  }
 }
 
 int FixSsdemState::setmask()
@@ -129,46 +131,39 @@ void FixSsdemState::post_run() { save_history(); }
    v itself.
 ------------------------------------------------------------------------- */
 
-void FixSsdemState::copy_velocity(const double *v, const double *omega, double *to)
+// A record of atoms 0..n-1's velocities: copies of atom->v and atom->omega, whole.
+static void copy_velocities(int n, double **v, double **omega, FixSsdemState::VelocityRecord &to)
 {
-  for (int k = 0; k < 3; k++) {
-    to[k] = v[k];
-    to[3 + k] = omega[k];
-  }
+  if (n <= 0) return;
+  std::memcpy(to.v[0], v[0], 3 * sizeof(double) * n);
+  std::memcpy(to.omega[0], omega[0], 3 * sizeof(double) * n);
 }
 
-// The per-step loops run over the arrays' contiguous storage (restrict: no reloads after
-// each store).
-static void copy_velocities(int n, const double *__restrict v, const double *__restrict omega,
-                            double *__restrict to)
+static void copy_velocity(int i, double **v, double **omega, FixSsdemState::VelocityRecord &to)
 {
-  for (int i = 0; i < n; i++) {
-    for (int k = 0; k < 3; k++) {
-      to[FixSsdemState::NV * i + k] = v[3 * i + k];
-      to[FixSsdemState::NV * i + 3 + k] = omega[3 * i + k];
-    }
-  }
+  std::copy(v[i], v[i] + 3, to.v[i]);
+  std::copy(omega[i], omega[i] + 3, to.omega[i]);
 }
 
 // into the older record, which becomes the latest
 void FixSsdemState::record_end_velocities()
 {
   latest = 1 - latest;
-  if (atom->nlocal > 0)
-    copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], end_latest()[0]);
+  copy_velocities(atom->nlocal, atom->v, atom->omega, end_vel[latest]);
 }
 
 void FixSsdemState::setup_pre_force(int)
 {
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
-  double **end = end_latest(), **before = end_before();
+  const VelocityRecord &end = end_latest();
+  VelocityRecord &before = end_vel[1 - latest];
   for (int i = 0; i < atom->nlocal; i++) {
-    const bool continues = !std::isnan(drift[i][0]) && std::equal(v[i], v[i] + 3, end[i]) &&
-        std::equal(omega[i], omega[i] + 3, end[i] + 3);
+    const bool continues = !std::isnan(drift.v[i][0]) && std::equal(v[i], v[i] + 3, end.v[i]) &&
+        std::equal(omega[i], omega[i] + 3, end.omega[i]);
     if (!continues) {
-      copy_velocity(v[i], omega[i], drift[i]);
-      copy_velocity(v[i], omega[i], before[i]);
+      copy_velocity(i, v, omega, drift);
+      copy_velocity(i, v, omega, before);
     }
   }
   comm_drift = true;
@@ -179,8 +174,7 @@ void FixSsdemState::setup_pre_force(int)
 // was: no swap, end_before() stays the last step's)
 void FixSsdemState::setup(int)
 {
-  if (predicts() && atom->nlocal > 0)
-    copy_velocities(atom->nlocal, atom->v[0], atom->omega[0], end_latest()[0]);
+  if (predicts()) copy_velocities(atom->nlocal, atom->v, atom->omega, end_vel[latest]);
 }
 
 #if PKDDEM_LIGGGHTS    // (its Output keeps the restart steps private: kept at every step)
@@ -209,11 +203,14 @@ void FixSsdemState::pre_force(int)
   // from atom->v
   const int nlocal = atom->nlocal;
   if (drift_needed()) {
-    if (nlocal > 0) copy_velocities(nlocal, atom->v[0], atom->omega[0], drift[0]);
+    copy_velocities(nlocal, atom->v, atom->omega, drift);
     drift_kept = true;
   } else if (drift_kept) {
-    if (nlocal > 0)
-      std::fill(drift[0], drift[0] + NV * nlocal, std::numeric_limits<double>::quiet_NaN());
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (nlocal > 0) {
+      std::fill(drift.v[0], drift.v[0] + 3 * nlocal, nan);
+      std::fill(drift.omega[0], drift.omega[0] + 3 * nlocal, nan);
+    }
     drift_kept = false;
   }
   comm_drift = false;
@@ -232,17 +229,31 @@ void FixSsdemState::end_of_step()
 #endif
 }
 
+// an atom's NV values of a record, v then omega
+static double *pack_velocity(const FixSsdemState::VelocityRecord &r, int i, double *buf)
+{
+  for (int c = 0; c < 3; c++) buf[c] = r.v[i][c];
+  for (int c = 0; c < 3; c++) buf[3 + c] = r.omega[i][c];
+  return buf + FixSsdemState::NV;
+}
+
+static const double *unpack_velocity(FixSsdemState::VelocityRecord &r, int i, const double *buf)
+{
+  for (int c = 0; c < 3; c++) r.v[i][c] = buf[c];
+  for (int c = 0; c < 3; c++) r.omega[i][c] = buf[3 + c];
+  return buf + FixSsdemState::NV;
+}
+
 int FixSsdemState::pack_forward_comm(int n, int *list, double *buf, int, int *)
 {
-  // (loops of NV, not std::copy: that calls memmove per atom)
   double *b = buf;
   for (int k = 0; k < n; k++) {
     const int i = list[k];
     if (comm_drift) {
-      for (int c = 0; c < NV; c++) *b++ = drift[i][c];
-      for (int c = 0; c < NV; c++) *b++ = end_before()[i][c];
+      b = pack_velocity(drift, i, b);
+      b = pack_velocity(end_before(), i, b);
     } else {
-      for (int c = 0; c < NV; c++) *b++ = end_latest()[i][c];
+      b = pack_velocity(end_latest(), i, b);
     }
   }
   return static_cast<int>(b - buf);
@@ -253,10 +264,10 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
   const double *b = buf;
   for (int i = first; i < first + n; i++) {
     if (comm_drift) {
-      for (int c = 0; c < NV; c++) drift[i][c] = *b++;
-      for (int c = 0; c < NV; c++) end_before()[i][c] = *b++;
+      b = unpack_velocity(drift, i, b);
+      b = unpack_velocity(end_vel[1 - latest], i, b);
     } else {
-      for (int c = 0; c < NV; c++) end_latest()[i][c] = *b++;
+      b = unpack_velocity(end_vel[latest], i, b);
     }
   }
 }
@@ -295,15 +306,24 @@ double FixSsdemState::memory_usage()
 void FixSsdemState::grow_arrays(int nmax)
 {
   store.resize(nmax);
-  memory->grow(drift, nmax, NV, "ssdem:drift");
-  memory->grow(end_vel[0], nmax, NV, "ssdem:end_vel0");
-  memory->grow(end_vel[1], nmax, NV, "ssdem:end_vel1");
+  grow_record(drift, nmax, "ssdem:drift");
+  grow_record(end_vel[0], nmax, "ssdem:end_vel0");
+  grow_record(end_vel[1], nmax, "ssdem:end_vel1");
+}
+
+void FixSsdemState::grow_record(VelocityRecord &r, int nmax, const char *name)
+{
+  memory->grow(r.v, nmax, 3, (std::string(name) + "_v").c_str());
+  memory->grow(r.omega, nmax, 3, (std::string(name) + "_omega").c_str());
 }
 
 void FixSsdemState::copy_arrays(int i, int j, int)
 {
   store.copy(i, j);
-  for (double **a : {drift, end_vel[0], end_vel[1]}) std::copy(a[i], a[i] + NV, a[j]);
+  for (VelocityRecord *r : {&drift, &end_vel[0], &end_vel[1]}) {
+    std::copy(r->v[i], r->v[i] + 3, r->v[j]);
+    std::copy(r->omega[i], r->omega[i] + 3, r->omega[j]);
+  }
 }
 
 // a new atom: no contacts, and no velocity recorded (NaN equals no velocity, so the next
@@ -311,24 +331,25 @@ void FixSsdemState::copy_arrays(int i, int j, int)
 void FixSsdemState::set_arrays(int i)
 {
   store.clear(i);
-  for (double **a : {drift, end_vel[0], end_vel[1]})
-    std::fill(a[i], a[i] + NV, std::numeric_limits<double>::quiet_NaN());
+  for (VelocityRecord *r : {&drift, &end_vel[0], &end_vel[1]}) {
+    std::fill(r->v[i], r->v[i] + 3, std::numeric_limits<double>::quiet_NaN());
+    std::fill(r->omega[i], r->omega[i] + 3, std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 // in the order drift, end_before(), end_latest(), whichever array holds which (the role is
 // the same on every rank, and a restart starts with latest = 0)
 int FixSsdemState::pack_velocities(int i, double *buf) const
 {
-  for (double **a : {drift, end_before(), end_latest()}) buf = std::copy(a[i], a[i] + NV, buf);
+  for (const VelocityRecord *r : {&drift, &end_before(), &end_latest()})
+    buf = pack_velocity(*r, i, buf);
   return 3 * NV;
 }
 
 int FixSsdemState::unpack_velocities(int i, const double *buf)
 {
-  for (double **a : {drift, end_before(), end_latest()}) {
-    std::copy(buf, buf + NV, a[i]);
-    buf += NV;
-  }
+  for (VelocityRecord *r : {&drift, &end_vel[1 - latest], &end_vel[latest]})
+    buf = unpack_velocity(*r, i, buf);
   return 3 * NV;
 }
 

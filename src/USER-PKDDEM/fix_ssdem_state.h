@@ -21,7 +21,7 @@ class FixSsdemState : public Fix {
  public:
   static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
 
-  // Per-atom velocity records (v then omega, 6 values each), for owned and ghost atoms:
+  // Per-atom velocity records (v and omega), for owned and ghost atoms:
   // `drift`, the drift velocities the last force evaluation used, and the velocities at the
   // end of the last two steps, end_latest() and end_before(). A force evaluation predicts
   // v(t+h) = 2 v(t+h/2) - v(t) from the drift velocity v(t+h/2) (atom->v) and end_latest();
@@ -31,6 +31,11 @@ class FixSsdemState : public Fix {
   // run's last step, steps that write restart files, every step while a compute pair/local
   // exists); after any other force evaluation it holds NaN, and a setup then starts the
   // prediction afresh.
+  // A record is laid out as atom->v and atom->omega, and copied from them whole; an atom
+  // sends and stores its NV values v then omega.
+  struct VelocityRecord {
+    double **v = nullptr, **omega = nullptr;
+  };
   static constexpr int NV = 6;
 
   FixSsdemState(class LAMMPS *, int, char **);
@@ -91,9 +96,9 @@ class FixSsdemState : public Fix {
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
   pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
-  double **drift;
-  double **end_latest() const { return end_vel[latest]; }
-  double **end_before() const { return end_vel[1 - latest]; }
+  VelocityRecord drift;
+  const VelocityRecord &end_latest() const { return end_vel[latest]; }
+  const VelocityRecord &end_before() const { return end_vel[1 - latest]; }
 
  private:
   bool keeps_history() const;
@@ -103,12 +108,12 @@ class FixSsdemState : public Fix {
   int pack_velocities(int, double *) const;
   int unpack_velocities(int, const double *);
   bool drift_needed() const;
-  double **end_vel[2];
+  VelocityRecord end_vel[2];
   int latest;         // which of end_vel is the last step's end (the same on every rank)
   bool drift_every_step;    // a compute pair/local may call single() after any step
   bool drift_kept;          // drift holds the last force evaluation's velocities (else NaN)
   bool comm_drift;    // forward_comm() sends drift and end_before(), else end_latest() only
-  static void copy_velocity(const double *v, const double *omega, double *to);
+  void grow_record(VelocityRecord &, int nmax, const char *name);
 };
 
 }    // namespace LAMMPS_NS

@@ -306,13 +306,13 @@ pkddem::SsdemSphereArrays PairSSDEM::sphere_arrays(bool drift, bool before) cons
   a.v = flat(atom->v);
   a.omega = flat(atom->omega);
   if (Rates) {
-    a.v_end = flat(before ? fix_state->end_before() : fix_state->end_latest());
-    a.omega_end = a.v_end ? a.v_end + 3 : nullptr;
-    a.end_stride = FixSsdemState::NV;
+    const FixSsdemState::VelocityRecord &end =
+        before ? fix_state->end_before() : fix_state->end_latest();
+    a.v_end = flat(end.v);
+    a.omega_end = flat(end.omega);
     if (drift) {
-      a.v = flat(fix_state->drift);
-      a.omega = a.v ? a.v + 3 : nullptr;
-      a.v_stride = FixSsdemState::NV;
+      a.v = flat(fix_state->drift.v);
+      a.omega = flat(fix_state->drift.omega);
     }
   }
   a.radius = atom->radius;

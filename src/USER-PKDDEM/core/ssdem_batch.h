@@ -35,27 +35,26 @@ inline void set_lane(double (&a)[3][kSsdemBatchCapacity], int k, const Vec3 &v)
   a[2][k] = v.z;
 }
 
-// The engine's per-particle arrays, flat: particle i's velocity is v[v_stride * i + 0..2].
+// The engine's per-particle arrays, flat: particle i's velocity is v[3 * i + 0..2].
 // Variants with rates (damping, rolling, twisting) also read the velocities at the end of the
 // last step, v_end, from which they predict the velocities at the force's time,
 // 2 v - v_end (S12; v is the drift velocity, half a step before).
 struct SsdemSphereArrays {
   const double *v = nullptr, *omega = nullptr;
   const double *v_end = nullptr, *omega_end = nullptr;
-  int v_stride = 3, end_stride = 3;
   const double *radius = nullptr, *mass = nullptr;
 
   // (indexed, not through a pointer to particle i: the form the vectoriser turns into gathers)
   template <bool Rates> SsdemSphere sphere(int i) const
   {
-    const int iv = v_stride * i, ie = end_stride * i;
+    const int iv = 3 * i;
     SsdemSphere s;
     s.x = Vec3();
     s.v = {v[iv], v[iv + 1], v[iv + 2]};
     s.omega = {omega[iv], omega[iv + 1], omega[iv + 2]};
     if constexpr (Rates) {
-      s.v_pred = 2.0 * s.v - Vec3(v_end[ie], v_end[ie + 1], v_end[ie + 2]);
-      s.omega_pred = 2.0 * s.omega - Vec3(omega_end[ie], omega_end[ie + 1], omega_end[ie + 2]);
+      s.v_pred = 2.0 * s.v - Vec3(v_end[iv], v_end[iv + 1], v_end[iv + 2]);
+      s.omega_pred = 2.0 * s.omega - Vec3(omega_end[iv], omega_end[iv + 1], omega_end[iv + 2]);
     } else {
       s.v_pred = s.v;
       s.omega_pred = s.omega;
