@@ -17,6 +17,7 @@
 #include "atom.h"
 #include "atom_vec.h"
 #include "comm.h"
+#include "compute.h"
 #include "error.h"
 #include "fix.h"
 #include "force.h"
@@ -283,6 +284,16 @@ inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
 }
 
 inline void reverse_comm_variable(Comm *, Fix *) {}    // (no newton lists: never called)
+
+// LIGGGHTS's Output keeps its restart steps private: any step may write one
+inline bool restart_written_at(Output *, bigint) { return true; }
+
+inline bool has_compute_style(Modify *modify, const std::string &style)
+{
+  for (int i = 0; i < modify->ncompute; i++)
+    if (style == modify->compute[i]->style) return true;
+  return false;
+}
 
 // atom callbacks are numbered; the exchange buffer is sized by the largest a fix ever asked
 // for; forward_comm_fix sends the fix's comm_forward values per atom

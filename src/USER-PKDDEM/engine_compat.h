@@ -23,6 +23,7 @@
 #include "fix.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "pair.h"
 #include "utils.h"
 
@@ -77,6 +78,18 @@ inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
 
 // reverse communication of a fix's data of any size per atom
 inline void reverse_comm_variable(Comm *comm, Fix *fix) { comm->reverse_comm_variable(fix); }
+
+// whether a restart file is written at the end of this step
+inline bool restart_written_at(Output *output, bigint step)
+{
+  return output->restart_flag && output->next_restart == step;
+}
+
+// whether a compute of this style is defined
+inline bool has_compute_style(Modify *modify, const std::string &style)
+{
+  return !modify->get_compute_by_style("^" + style + "$").empty();
+}
 
 // per-atom arrays of a fix: the atom callbacks, the most values one migrating atom sends, and
 // forward communication of `size` values per atom

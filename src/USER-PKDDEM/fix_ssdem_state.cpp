@@ -117,6 +117,27 @@ void FixSsdemState::post_neighbor()
 }
 
 void FixSsdemState::post_run() { save_history(); }
+
+// a newton list's ghost history entries, to their owners (appended to the owners' own)
+int FixSsdemState::pack_reverse_comm_size(int n, int first)
+{
+  int size = 0;
+  for (int i = first; i < first + n; i++) size += store.packed_size(i);
+  return size;
+}
+
+int FixSsdemState::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) m += store.pack(i, buf + m);
+  return m;
+}
+
+void FixSsdemState::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) m += store.append(list[k], buf + m);
+}
 #endif
 
 /* ----------------------------------------------------------------------
@@ -177,14 +198,9 @@ void FixSsdemState::setup(int)
   if (predicts()) copy_velocities(atom->nlocal, atom->v, atom->omega, end_vel[latest]);
 }
 
-#if PKDDEM_LIGGGHTS    // (its Output keeps the restart steps private: kept at every step)
-void FixSsdemState::init() { drift_every_step = true; }
-
-bool FixSsdemState::drift_needed() const { return true; }
-#else
 void FixSsdemState::init()
 {
-  drift_every_step = !modify->get_compute_by_style("^pair/local").empty();
+  drift_every_step = pkdcompat::has_compute_style(modify, "pair/local");
 }
 
 // whether a later setup or single() may repeat this step's forces (the same on every rank)
@@ -192,9 +208,8 @@ bool FixSsdemState::drift_needed() const
 {
   const bigint step = update->ntimestep;
   return drift_every_step || step == update->laststep ||
-      (output->restart_flag && output->next_restart == step);
+      pkdcompat::restart_written_at(output, step);
 }
-#endif
 
 void FixSsdemState::pre_force(int)
 {
@@ -220,13 +235,11 @@ void FixSsdemState::pre_force(int)
 void FixSsdemState::end_of_step()
 {
   if (predicts()) record_end_velocities();
-#if !PKDDEM_LIGGGHTS
-  // a restart file is written after this step: the history is saved here, on every rank (its
-  // newton-list form communicates), not in the first per-atom query of the file's writer
-  if (keeps_history() && pair->history_is_newer() && output->restart_flag &&
-      output->next_restart == update->ntimestep)
+  // a restart file is written after this step: a newton list's history is saved here, on
+  // every rank (it communicates), not in the first per-atom query of the file's writer
+  if (keeps_history() && pair->has_newton_list() && pair->history_is_newer() &&
+      pkdcompat::restart_written_at(output, update->ntimestep))
     save_history();
-#endif
 }
 
 // an atom's NV values of a record, v then omega
@@ -272,27 +285,6 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
   }
 }
 
-#if !PKDDEM_LIGGGHTS
-int FixSsdemState::pack_reverse_comm_size(int n, int first)
-{
-  int size = 0;
-  for (int i = first; i < first + n; i++) size += store.packed_size(i);
-  return size;
-}
-
-int FixSsdemState::pack_reverse_comm(int n, int first, double *buf)
-{
-  int m = 0;
-  for (int i = first; i < first + n; i++) m += store.pack(i, buf + m);
-  return m;
-}
-
-void FixSsdemState::unpack_reverse_comm(int n, int *list, double *buf)
-{
-  int m = 0;
-  for (int k = 0; k < n; k++) m += store.append(list[k], buf + m);
-}
-#endif
 
 /* ---------------------------------------------------------------------- */
 

@@ -60,6 +60,7 @@ class PairSSDEM : public Pair {
   void load_history(pkddem::ContactHistoryStore &);
   bool save_history(pkddem::ContactHistoryStore &);
   int listed_nlocal() const { return nlocal_listed; }
+  bool has_newton_list() const { return newton_list; }
   bool history_is_newer() const { return history_dirty; }
   bool terms_need_history() const { return terms.history(); }
   bool terms_need_prediction() const
