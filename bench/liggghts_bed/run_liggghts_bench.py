@@ -24,7 +24,7 @@ LAMMPS floor `fix wall/gran hooke/history kn kt gn gt mus 1 zplane 0.0 NULL`. Ti
 `neighbor 1.0e-4 bin`, `neigh_modify delay 0 every 1 check yes`, gravity 9.81, fix nve/sphere,
 --warmup (100) untimed steps (ssdem's rolling and twisting terms are live after one contact time),
 then --steps (1000) timed steps. LIGGGHTS decks run `newton off` (ssdem then uses LIGGGHTS's
-granular list); in.bed runs LAMMPS with `newton on` (ssdem builds its own newton-off half list).
+granular list); in.bed runs LAMMPS with `newton on` (ssdem and stock then use newton lists).
 
 Reported per configuration: the total (Loop time) and the Pair time per atom-step, so that the
 floor (a fix: LAMMPS Modify, LIGGGHTS Other) does not decide the comparison.
@@ -391,9 +391,9 @@ def write_markdown(args, configs, best, raw, info, path):
                  f"{us(t, 'loop') - us(t, 'pair'):.4f} | {t['neighbors']} | {t['builds']} | "
                  f"{t['ke']:.3g} | {1e3 * t['zmax']:.4f} | {t['cpu']:.0f}% |")
     L.append("")
-    L.append("Pairs in list: LIGGGHTS's granular list (`newton off`) and ssdem's newton-off half "
-             "list in LAMMPS both hold the pairs across the periodic faces on both sides; LAMMPS's "
-             "stock gran/hooke/history runs in.bed's `newton on` and holds them once. CPU use: "
+    L.append("Pairs in list: LIGGGHTS's granular list (`newton off`) holds the pairs across the "
+             "periodic faces on both sides; the LAMMPS runs (in.bed's `newton on`: newton lists, "
+             "ssdem's and stock's alike) hold them once. CPU use: "
              "LAMMPS's `% CPU use` of the timed loop; for LIGGGHTS (which prints none) the "
              "process's CPU time over its wall time less the idle part of its start-up "
              f"({args.idle:.2f} s, Open MPI's singleton start, measured on an empty deck). A run "
