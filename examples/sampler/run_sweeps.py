@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Runs the sampler sweeps of examples/sampler (S14's Hayabusa 2 impact tests), writes
 sampler_results.md and one PNG of ejected mass against time per shape and grain size, and checks
-S14's findings, printing PASS or FAIL for each (exit status 1 if any fails).
+S14's findings, printing PASS, FAIL or WITHIN SCATTER for each (a difference of the beds' means
+within two standard errors; exit status 1 unless every finding passes).
 
     ../../.venv/bin/python run_sweeps.py                 # reduced set (see README)
     ../../.venv/bin/python run_sweeps.py --no-run        # only re-analyse existing ejecta.*.dat
@@ -28,8 +29,12 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 LMP = ROOT / "bin" / "lmp"
 
-SEEDS = [4821, 1234, 777]        # target beds (lattice jitter) for the seed-to-seed scatter
-SEEDS3 = SEEDS[:2]               # 3 mm beds for the en and mus sweeps
+# target beds (lattice jitter) for the seed-to-seed scatter: the first of these, by default
+# eight 5 mm beds and five 3 mm beds (--beds N5 N3): with fewer, the bed-to-bed scatter
+# decides the en and shape comparisons (README)
+ALL_SEEDS = [4821, 1234, 777, 2024, 3141, 5926, 5358, 9793, 2384, 6264]
+SEEDS = ALL_SEEDS[:8]            # 5 mm beds
+SEEDS3 = ALL_SEEDS[:5]           # 3 mm beds for the en and mus sweeps
 BASE = dict(en=0.9, mus=0.4, gscale=1.0)
 EN_ALT, MUS_ALT, G_MICRO = 0.5, 0.1, 1e-5
 
@@ -126,8 +131,17 @@ def rel_change(a, b):
     return abs(a - b) / (0.5 * (a + b))
 
 
+def mean_sem(vals):
+    """Mean and standard error of the mean (nan for one value)."""
+    n = len(vals)
+    m = sum(vals) / n
+    if n < 2:
+        return m, float("nan")
+    return m, math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1) / n)
+
+
 def main():
-    global EN_ALT
+    global EN_ALT, SEEDS, SEEDS3
     ap = argparse.ArgumentParser()
     ap.add_argument("--workdir", type=Path, default=HERE)
     ap.add_argument("--no-run", action="store_true")
@@ -136,9 +150,16 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--tend", type=float, default=0.02)
     ap.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
+    ap.add_argument("--beds", nargs=2, type=int, default=None, metavar=("N5", "N3"),
+                    help="number of 5 mm and 3 mm beds (default 8 5)")
     ap.add_argument("--en", nargs=2, type=float, default=None, metavar=("BASE", "ALT"),
                     help=f"the en pair of the en sweep (default {BASE['en']} {EN_ALT})")
     args = ap.parse_args()
+    if args.beds:
+        n5, n3 = args.beds
+        if not (1 <= n3 <= n5 <= len(ALL_SEEDS)):
+            sys.exit(f"--beds N5 N3: 1 <= N3 <= N5 <= {len(ALL_SEEDS)}")
+        SEEDS, SEEDS3 = ALL_SEEDS[:n5], ALL_SEEDS[:n3]
     if args.en:
         BASE["en"], EN_ALT = args.en
     work = args.workdir.resolve()
@@ -219,6 +240,18 @@ def check(res):
         ok &= bool(cond)
         print(f"{'PASS' if cond else 'FAIL'} {name}: {detail}")
 
+    # A finding about the beds' means is reproduced when the difference is at least SIGNIFICANT
+    # standard errors in its direction (from the beds' scatter); within that it is not resolved.
+    SIGNIFICANT = 2.0
+
+    def judge(name, diff, se, detail):
+        nonlocal ok
+        z = diff / se if se > 0 else math.copysign(math.inf, diff)
+        verdict = "PASS" if z >= SIGNIFICANT else ("FAIL" if z <= -SIGNIFICANT else
+                                                  "WITHIN SCATTER")
+        ok &= verdict == "PASS"
+        print(f"{verdict} {name}: {detail}")
+
     def ej(shape, d, **kw):
         c = case(shape, d, **kw)
         r = res.get(tag(c))
@@ -237,8 +270,13 @@ def check(res):
               for s, v in by.items()}
         detail = ", ".join(f"{s} {mean[s] * 1000:.2f} +- {sd[s] * 1000:.2f} g (n={len(by[s])})"
                            for s in mean)
-        report("5 mm: cone60 ejects more than disk and sphere (seed mean)",
-               mean["cone60"] > mean["disk"] and mean["cone60"] > mean["sphere"], detail)
+        # each difference in units of its standard error (from the beds' scatter)
+        for other in ("disk", "sphere"):
+            se = math.sqrt(sd["cone60"] ** 2 / len(by["cone60"]) + sd[other] ** 2 / len(by[other]))
+            diff = mean["cone60"] - mean[other]
+            judge(f"5 mm: cone60 ejects more than the {other} (mean of the beds)", diff, se,
+                  detail + f"; cone60 - {other} {diff * 1000:+.2f} g"
+                  + (f" = {diff / se:+.1f} standard errors" if se > 0 else ""))
         c90 = ej("cone90", 0.005)
         if c90 is not None:
             print(f"     cone90 (seed {SEEDS[0]}): {c90 * 1000:.2f} g")
@@ -254,18 +292,21 @@ def check(res):
                           f"{kw[label]}: {a * 1000:.2f} -> {b * 1000:.2f} g (relative change "
                           f"{vals[-1]:.3f})")
             if vals:
-                sens[d] = (sum(vals) / len(vals), len(vals),
-                           max(vals) - min(vals) if len(vals) > 1 else float("nan"))
+                sens[d] = mean_sem(vals) + (len(vals),)
         if len(sens) == 2:
-            detail = (f"mean relative change {sens[0.003][0]:.3f} (3 mm, n={sens[0.003][1]}, range "
-                      f"{sens[0.003][2]:.3f}) vs {sens[0.005][0]:.3f} (5 mm, n={sens[0.005][1]}, "
-                      f"range {sens[0.005][2]:.3f})")
+            (m3, e3, n3), (m5, e5, n5) = sens[0.003], sens[0.005]
+            detail = (f"mean relative change {m3:.3f} +- {e3:.3f} (3 mm, n={n3}) vs {m5:.3f} +- "
+                      f"{e5:.3f} (5 mm, n={n5}) (+- standard errors); difference "
+                      f"{abs(m3 - m5) / math.hypot(e3, e5):.1f} standard errors"
+                      if n3 > 1 and n5 > 1 else
+                      f"mean relative change {m3:.3f} (3 mm, n={n3}) vs {m5:.3f} (5 mm, n={n5})")
+            se = math.hypot(e3, e5) if n3 > 1 and n5 > 1 else 0.0
             if label == "en":
-                report("ejected mass changes more with en for 3 mm than for 5 mm grains",
-                       sens[0.003][0] > sens[0.005][0], detail)
+                judge("ejected mass changes more with en for 3 mm than for 5 mm grains",
+                      m3 - m5, se, detail)
             else:
-                report("ejected mass changes more with mus for 5 mm than for 3 mm grains",
-                       sens[0.005][0] > sens[0.003][0], detail)
+                judge("ejected mass changes more with mus for 5 mm than for 3 mm grains",
+                      m5 - m3, se, detail)
     a, b = ej("cone60", 0.005), ej("cone60", 0.005, gscale=G_MICRO)
     if a is not None and b is not None:
         report("microgravity (1e-5 g) ejects more than 1 g", b > a,

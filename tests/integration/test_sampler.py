@@ -17,13 +17,15 @@ SAMPLER = pkdtest.ROOT / "examples" / "sampler"
 WORK = pkdtest.WORK / "sampler"
 OVERLAP_LIMIT = 0.05      # the decks' overlap/warn, and the bound stated in the README
 # seed-to-seed scatter (standard deviation) of the ejected mass, 5 mm beds, 20 ms, pooled over
-# the six beds per shape of examples/sampler/README.md
-SCATTER = 1.55e-3         # kg
-# The shape ordering is a property of the mean over beds: a single bed can reverse it (the
-# README's seed 777), and any change in round-off (another compiler, another order of summing
-# the contact forces) gives another packing, as another seed does. So it is tested on the mean
-# of the README's three beds, whose difference between two shapes scatters by
-# SCATTER * sqrt(2 / 3) = 1.3 g, to within 2 of that.
+# the eight beds per shape of examples/sampler/README.md
+SCATTER = 1.44e-3         # kg
+# The shape ordering is a property of the mean over beds: a single bed can reverse it, and any
+# change in round-off (another compiler, another order of summing the contact forces) gives
+# another packing, as another seed does. Over the README's eight beds the cone's lead is within
+# the scatter (+1.2 standard errors over the disk, -0.2 over the sphere), so the test asks only
+# that on the mean of three beds, whose difference between two shapes scatters by
+# SCATTER * sqrt(2 / 3) = 1.2 g, the cone is not below the others by more than 2 of that: a cone
+# that ejected clearly less fails it.
 ORDER_SEEDS = (4821, 1234, 777)
 ORDER_TOL = 2 * SCATTER * (2 / len(ORDER_SEEDS)) ** 0.5
 
