@@ -95,7 +95,9 @@ class FixSsdemState : public Fix {
   int maxsize_restart() override;
 
   PairSSDEM *pair;                      // set by the pair style that owns this fix
-  pkddem::ContactHistoryStore store;    // per local atom: partner IDs and SsdemHistory
+  // per atom: partner IDs and SsdemHistory (ghosts hold entries only while a newton list sends
+  // them to their owners)
+  pkddem::ContactHistoryStore store;
   VelocityRecord drift;
   const VelocityRecord &end_latest() const { return end_vel[latest]; }
   const VelocityRecord &end_before() const { return end_vel[1 - latest]; }
