@@ -270,7 +270,7 @@ inline void set_finite_cutoff(Pair *) {}
 // LIGGGHTS's granular (size-based) lists follow the global newton setting only: with 'newton
 // off' a granular list, else a half list with newton off (type-based cutoffs). Never a newton
 // list (false): the contact history would need a reverse communication LIGGGHTS 3.8 lacks.
-inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
+inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force, Comm *)
 {
   const int irequest = neighbor->request(pair);    // (it may move the array of requests)
   NeighRequest *request = neighbor->requests[irequest];

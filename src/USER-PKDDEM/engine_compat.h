@@ -68,12 +68,15 @@ inline void allow_energy_contribution(Fix *fix) { fix->energy_global_flag = 1; }
 // the pair's cutoff depends on the atoms' finite sizes
 inline void set_finite_cutoff(Pair *pair) { pair->finitecutflag = 1; }
 
-// a size-based (granular) neighbor list with the run's newton setting; true if it is a newton
-// list (a pair of an owned atom and a ghost is listed on one of the two ranks only)
-inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force)
+// a size-based (granular) neighbor list; true if it is a newton list (a pair of an owned atom
+// and a ghost is listed on one of the two ranks only): with newton on, unless the
+// communication is tiled (CommTiled has no variable-size reverse communication, which sends
+// a ghost's contact history to its owner), where the list is a newton-off one
+inline bool request_size_list(Neighbor *neighbor, Pair *pair, Force *force, Comm *comm)
 {
-  neighbor->add_request(pair, NeighConst::REQ_SIZE);
-  return force->newton_pair != 0;
+  const bool newton = force->newton_pair != 0 && comm->style == Comm::BRICK;
+  neighbor->add_request(pair, NeighConst::REQ_SIZE | (newton ? 0 : NeighConst::REQ_NEWTON_OFF));
+  return newton;
 }
 
 // reverse communication of a fix's data of any size per atom

@@ -268,9 +268,9 @@ void PairSSDEM::init_style()
 
   // With newton on, a contact of an owned atom and a ghost is computed on one of their two
   // ranks, whose ghost forces LAMMPS sends back; the state fix then sends the ghost's share
-  // of the contact history to its owner at each re-neighboring. With newton off, each rank
-  // computes every contact of its owned atoms.
-  newton_list = pkdcompat::request_size_list(neighbor, this, force);
+  // of the contact history to its owner at each re-neighboring. With newton off (and with
+  // comm_style tiled, engine_compat.h), each rank computes every contact of its owned atoms.
+  newton_list = pkdcompat::request_size_list(neighbor, this, force, comm);
   slots_built_at = -1;
   overlap_warnings = 0;
   worst_warned_overlap = overlap_warn / 1.25;

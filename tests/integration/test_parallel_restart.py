@@ -166,6 +166,15 @@ def test_rank_count_invariance():
                 note += f" ({builds} builds, {len(in_contact)} of {len(start)} spheres changed " \
                         f"rank, each with >= 3 contacts)"
             notes.append(note)
+    # comm_style tiled with recursive-bisection balancing (its own reverse communication of
+    # the newton list's ghost histories, and sub-domains that move)
+    r = pkdtest.run(deck(body="comm_style tiled\nfix bal all balance 100 1.05 rcb\nrun {n}\n"),
+                    "par_2rank_tiled", nprocs=2)
+    d = max_diff(ref_final, read_dump(r.workdir / "final.dump"),
+                 ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz"))
+    assert d <= POS_TOL, (f"2 ranks, comm_style tiled + fix balance rcb: max |dx|,|dv|,|dw| = "
+                          f"{d:.3g} vs 1 rank (tolerance {POS_TOL:g})")
+    notes.append(f"2 ranks newton on, comm_style tiled + balance rcb: {d:.1e}")
     return "; ".join(notes)
 
 
