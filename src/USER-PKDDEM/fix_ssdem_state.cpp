@@ -24,8 +24,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), latest(0), drift_every_step(true), drift_kept(true),
-    comm_drift(false)
+    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), latest(0),
+    drift_every_step(true), drift_kept(false), comm_drift(false)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
@@ -187,6 +187,9 @@ void FixSsdemState::setup_pre_force(int)
       copy_velocity(i, v, omega, before);
     }
   }
+  // the last step's drift velocities, or this setup's: the first step that needs none
+  // empties them, so that a later setup cannot take them for its last step's
+  drift_kept = true;
   comm_drift = true;
   pkdcompat::forward_comm(comm, this, 2 * NV);
 }

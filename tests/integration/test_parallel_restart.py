@@ -343,18 +343,24 @@ def test_run_after_fix_halt():
     """A run that fix halt stops before its last step has not kept the drift velocities of
     its last force evaluation (the state fix keeps them only where a later setup is known to
     need them): the next run's setup starts the prediction afresh, as a first run does, which
-    changes one step's dashpot forces by O(h a C_n). The continuation must be finite and
-    stay far closer to the uninterrupted run than losing the contact history does
-    (test_history_sensitivity: ~7e-3): below 1e-5 (measured: 3.5e-10)."""
-    half = N_STEPS // 2
+    changes one step's dashpot forces by O(h a C_n). Here two runs in a row are halted, so
+    that the second setup must not take the first setup's velocities for the last step's.
+    The continuation must be finite and stay far closer to the uninterrupted run than losing
+    the contact history does (test_history_sensitivity: ~7e-3): below 1e-5 (measured:
+    9.4e-10; 1.6e-4 when the second setup took the first setup's velocities)."""
+    third = N_STEPS // 3
     full = read_dump(reference_1rank().workdir / "final.dump")
-    body = (f"variable stop equal step>={half}\n"
+    body = (f"variable stop equal step>={third}\n"
             "fix halt all halt 1 v_stop == 1 error continue\n"
             f"run {N_STEPS}\n"
             "unfix halt\n"
-            f"run {N_STEPS - half}\n")
+            f"variable stop equal step>={2 * third}\n"
+            "fix halt all halt 1 v_stop == 1 error continue\n"
+            f"run {N_STEPS} upto\n"
+            "unfix halt\n"
+            f"run {N_STEPS} upto\n")
     run = pkdtest.run(deck(body=body), "par_halt")
-    assert "Fix halt condition" in run.output, "fix halt did not stop the run"
+    assert run.output.count("Fix halt condition") == 2, "fix halt did not stop both runs"
     halted = read_dump(run.workdir / "final.dump")
     keys = ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
     assert all(math.isfinite(a[k]) for a in halted.values() for k in keys), "NaN after halt"
