@@ -188,6 +188,16 @@ PKDDEM_HOT_INLINE void give_slot(const SsdemScanArrays &a, int entry)
   a.slots[slot] = SsdemHistory();
 }
 
+// Hands the block to the sink once it holds kLanes pairs or more; returns the lanes in use.
+PKDDEM_HOT_INLINE int hand_over_if_full(SsdemBatch &b, int lanes, SsdemBatchSink sink,
+                                        void *context)
+{
+  if (lanes < SsdemBatch::kLanes) return lanes;
+  b.size = lanes;
+  sink(context, b);
+  return 0;
+}
+
 // One pair at a time, without branching on which pairs touch (a branch mispredicted on a good
 // share of them): every pair is written into the next lane, which only a contact keeps.
 template <class Id>
@@ -214,12 +224,7 @@ PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int 
       slot = a.slot_of[entry];
     }
     b.set(lanes, Vec3(delx, dely, delz), p.i, j, id[j] < p.id, p.param_row + a.type[j], slot);
-    lanes += touch;
-    if (lanes == SsdemBatch::kLanes) {
-      b.size = lanes;
-      sink(context, b);
-      lanes = 0;
-    }
+    lanes = hand_over_if_full(b, lanes + touch, sink, context);
   }
   return lanes;
 }
@@ -300,12 +305,7 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
     store(&b.second_is_p[lanes], second_p);
     store(&b.param[lanes], param);
     store(&b.slot[lanes], slots);
-    lanes += __builtin_popcount(touch);
-    if (lanes >= SsdemBatch::kLanes) {
-      b.size = lanes;
-      sink(context, b);
-      lanes = 0;
-    }
+    lanes = hand_over_if_full(b, lanes + __builtin_popcount(touch), sink, context);
   }
   return lanes;
 }
