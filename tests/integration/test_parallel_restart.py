@@ -219,10 +219,10 @@ run {n}
 """ + DUMP.format(name="final")
 
 
-def copy_restart(src_run, name):
+def copy_restart(src_run, name, file="half.restart"):
+    """src_run's restart file, as half.restart of the run directory name (RESTART_READ's)."""
     (pkdtest.WORK / name).mkdir(parents=True, exist_ok=True)
-    (pkdtest.WORK / name / "half.restart").write_bytes(
-        (src_run.workdir / "half.restart").read_bytes())
+    (pkdtest.WORK / name / "half.restart").write_bytes((src_run.workdir / file).read_bytes())
 
 
 def round_trip(mus, tag):
@@ -249,11 +249,9 @@ def round_trip(mus, tag):
         # (c) the restart file written at step N by the restart command, in the middle of
         # the 2N-step run (a step that is not a run's last, where the state fix must keep the
         # drift velocities the file needs)
-        mid = pkdtest.run(deck(body="restart {n} mid.*.restart\nrun {n2}\n".replace(
-            "{n2}", str(2 * n)), n=n, mus=mus), f"restart{tag}_mid_{np_}", nprocs=np_)
-        (pkdtest.WORK / f"restart{tag}_midb_{np_}").mkdir(parents=True, exist_ok=True)
-        (pkdtest.WORK / f"restart{tag}_midb_{np_}" / "half.restart").write_bytes(
-            (mid.workdir / f"mid.{n}.restart").read_bytes())
+        mid = pkdtest.run(deck(body=f"restart {n} mid.*.restart\nrun {2 * n}\n", mus=mus),
+                          f"restart{tag}_mid_{np_}", nprocs=np_)
+        copy_restart(mid, f"restart{tag}_midb_{np_}", f"mid.{n}.restart")
         third = pkdtest.run(RESTART_READ.format(newton="on", comm="", n=n),
                             f"restart{tag}_midb_{np_}", nprocs=np_)
         d_mid = max_diff(a, read_dump(third.workdir / "final.dump"), keys)
