@@ -288,7 +288,6 @@ void FixSsdemState::unpack_forward_comm(int n, int first, double *buf)
   }
 }
 
-
 /* ---------------------------------------------------------------------- */
 
 double FixSsdemState::memory_usage()
