@@ -131,13 +131,11 @@ def rel_change(a, b):
     return abs(a - b) / (0.5 * (a + b))
 
 
-def mean_sem(vals):
-    """Mean and standard error of the mean (nan for one value)."""
+def mean_sd(vals):
+    """Mean and sample standard deviation (0 for one value)."""
     n = len(vals)
     m = sum(vals) / n
-    if n < 2:
-        return m, float("nan")
-    return m, math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1) / n)
+    return m, (math.sqrt(sum((v - m) ** 2 for v in vals) / (n - 1)) if n > 1 else 0.0)
 
 
 def main():
@@ -265,9 +263,9 @@ def check(res):
     by = {s: [ej(s, 0.005, seed=seed) for seed in SEEDS] for s in ("cone60", "disk", "sphere")}
     by = {s: [v for v in vs if v is not None] for s, vs in by.items()}
     if all(by.values()):
-        mean = {s: sum(v) / len(v) for s, v in by.items()}
-        sd = {s: (math.sqrt(sum((x - mean[s]) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0)
-              for s, v in by.items()}
+        stats = {s: mean_sd(v) for s, v in by.items()}
+        mean = {s: m for s, (m, _) in stats.items()}
+        sd = {s: d for s, (_, d) in stats.items()}
         detail = ", ".join(f"{s} {mean[s] * 1000:.2f} +- {sd[s] * 1000:.2f} g (n={len(by[s])})"
                            for s in mean)
         # each difference in units of its standard error (from the beds' scatter)
@@ -292,7 +290,8 @@ def check(res):
                           f"{kw[label]}: {a * 1000:.2f} -> {b * 1000:.2f} g (relative change "
                           f"{vals[-1]:.3f})")
             if vals:
-                sens[d] = mean_sem(vals) + (len(vals),)
+                m, sd = mean_sd(vals)
+                sens[d] = (m, sd / math.sqrt(len(vals)), len(vals))    # mean, its standard error
         if len(sens) == 2:
             (m3, e3, n3), (m5, e5, n5) = sens[0.003], sens[0.005]
             detail = (f"mean relative change {m3:.3f} +- {e3:.3f} (3 mm, n={n3}) vs {m5:.3f} +- "
