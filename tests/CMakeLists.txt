@@ -8,6 +8,7 @@ add_executable(pkddem_unit_tests
   unit/test_ssdem_material.cpp
   unit/test_contact_history_store.cpp
   unit/test_multipole.cpp
+  unit/test_local_expansion.cpp
   unit/test_gravity_tree.cpp
   unit/test_gravity_ewald.cpp
   unit/test_hard_sphere.cpp

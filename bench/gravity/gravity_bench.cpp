@@ -5,8 +5,8 @@
 //
 // IN: int64 n, then 3n doubles (x0 y0 z0 x1 ...), then n doubles (masses). For each
 // THETA:ORDER (bucket BUCKET, default 16; G = 1, no softening, open boundaries) it runs REPS evaluations
-// (build + evaluate), prints one line "theta order best_seconds build_seconds pp pc best_cpu_seconds"
-// (pp, pc: interactions per particle; wall-clock and thread CPU time, each the best of REPS) and writes the accelerations of the last one to
+// (build + evaluate), prints one line "theta order best_seconds build_seconds pp pc best_cpu_seconds far"
+// (pp, pc: interactions per particle, far: those of pc through local expansions; wall-clock and thread CPU time, each the best of REPS) and writes the accelerations of the last one to
 // OUTDIR/acc_THETA_ORDER.bin as 3n doubles.
 #include "core/gravity_tree.h"
 
@@ -89,8 +89,8 @@ int main(int argc, char **argv)
         build = stats.build_seconds;
       }
     }
-    std::printf("%g %d %.6f %.6f %.2f %.2f %.6f\n", theta, order, best, build, stats.pp / n,
-                stats.pc / n, best_cpu);
+    std::printf("%g %d %.6f %.6f %.2f %.2f %.6f %.2f\n", theta, order, best, build, stats.pp / n,
+                stats.pc / n, best_cpu, stats.far / n);
     std::fflush(stdout);
     char name[64];
     std::snprintf(name, sizeof name, "/acc_%g_%d.bin", theta, order);

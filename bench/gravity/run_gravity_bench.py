@@ -93,11 +93,12 @@ def run_ours(exe, path, n, reps, workdir):
     for line in out.split("\n"):
         if not line.strip():
             continue
-        th, order, wall, build, pp, pc, cpu = line.split()
+        th, order, wall, build, pp, pc, cpu, far = line.split()
         acc = np.fromfile(os.path.join(workdir, f"acc_{th}_{order}.bin")).reshape(-1, 3)
         rows.append(dict(code="pkddem tree", params=f"theta {th}, order {order}",
                          time=float(wall), cpu=float(cpu), acc=acc,
-                         note=f"build {float(build):.3f} s, {float(pp):.0f} pp + {float(pc):.0f} pc"))
+                         note=f"build {float(build):.3f} s, {float(pp):.0f} pp + {float(pc):.0f} pc "
+                              f"({float(far):.0f} of them far)"))
     return rows
 
 

@@ -128,7 +128,7 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
 
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extscalar = 1;
   extvector = 0;
@@ -137,7 +137,7 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 0;
   peratom_freq = 1;
   dynamic_group_allow = 1;
-  std::fill(counts_local, counts_local + 3, 0.0);
+  std::fill(counts_local, counts_local + 4, 0.0);
   std::fill(counts, counts + 3, 0.0);
   std::fill(seconds_local, seconds_local + 3, 0.0);
   std::fill(seconds, seconds + 3, 0.0);
@@ -340,6 +340,7 @@ void FixGravityTree::post_force(int)
   counts_local[0] = tree_stats.pp;
   counts_local[1] = tree_stats.pc;
   counts_local[2] = n;
+  counts_local[3] = tree_stats.far;
   seconds_local[0] = build_seconds;
   seconds_local[1] = tree_stats.walk_seconds;
   seconds_local[2] = exchange_seconds;
@@ -360,11 +361,13 @@ double FixGravityTree::compute_scalar()
 double FixGravityTree::compute_vector(int n)
 {
   if (!stats_summed) {
-    MPI_Allreduce(counts_local, counts, 3, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(counts_local, counts, 4, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(seconds_local, seconds, 3, MPI_DOUBLE, MPI_MAX, world);
     stats_summed = true;
   }
-  if (n < 2) return counts[2] > 0.0 ? counts[n] / counts[2] : 0.0;
+  const double atoms = counts[2];
+  if (n < 2) return atoms > 0.0 ? counts[n] / atoms : 0.0;
+  if (n == 5) return atoms > 0.0 ? counts[3] / atoms : 0.0;
   return seconds[n - 2];
 }
 

@@ -50,7 +50,7 @@ class FixGravityTree : public Fix {
   bool energy_summed;
   // last evaluation: pp and pc interactions and group atoms (summed over ranks), and seconds
   // of tree build, walk and exchange (the slowest rank's)
-  double counts_local[3], counts[3], seconds_local[3], seconds[3];
+  double counts_local[4], counts[4], seconds_local[3], seconds[3];    // counts: pp, pc, atoms, far
   bool stats_summed;
 
   void gather();

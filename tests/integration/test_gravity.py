@@ -62,6 +62,7 @@ print "PKD pe $(pe:%.17g)"
 print "PKD energy $(f_g:%.17g)"
 print "PKD pp $(f_g[1]:%.17g)"
 print "PKD pc $(f_g[2]:%.17g)"
+print "PKD far $(f_g[6]:%.17g)"
 write_dump all custom forces.dump id x y z mass fx fy fz f_g modify format float %.17g
 """
     r = pkdtest.run(deck, name, nprocs=nprocs)
@@ -83,7 +84,8 @@ def test_theta0_equals_direct_sum():
     pkdtest.assert_close(per_atom.sum(), energy, 1e-12, "sum of per-atom energies")
     # theta 0 opens every cell: all interactions particle-particle (the count includes the
     # skipped self term of each bucket loop)
-    assert 299 <= r["pp"] <= 300 and r["pc"] == 0, f"theta 0: pp {r['pp']}, pc {r['pc']} per atom"
+    assert 299 <= r["pp"] <= 300 and r["pc"] == 0 == r["far"], \
+        f"theta 0: pp {r['pp']}, pc {r['pc']}, far {r['far']} per atom"
     return f"max relative force error {err:.2g}"
 
 

@@ -140,7 +140,9 @@ TEST(GravityTree, PlummerSphereTheta05Hexadecapole)
   const Field ref = direct_field(opt, s);
   const double rms = rms_error(f, ref);
   std::printf("Plummer N=1e4 theta 0.5 order 4: rms rel force error %.3e, %.0f pp + %.0f pc per "
-              "particle\n", rms, stats.pp / s.size(), stats.pc / s.size());
+              "particle (%.0f of them through local expansions)\n", rms, stats.pp / s.size(),
+              stats.pc / s.size(), stats.far / s.size());
+  EXPECT_GT(stats.far, 0.0);    // the bound holds with the far cells' local expansions
   // the brief's bound; measured ~6e-5 (pkdgrav-class accuracy at theta 0.5, hexadecapole)
   EXPECT_LT(rms, 1e-4);
   // the potential too, relative to its typical size
@@ -313,6 +315,72 @@ TEST(GravityTree, LocallyEssentialTreeMatchesOneTree)
   }
 }
 
+// Two Plummer clumps 12 scale radii apart, one per "rank": each acts on the other's groups
+// mostly through local expansions of imported cells. The forces match one tree's within its
+// error and the direct sum's within the tree's error.
+TEST(GravityTree, DistantClumpsActThroughLocalExpansions)
+{
+  const Set a = plummer(3000, 5), b = plummer(3000, 6);
+  Set all;
+  const Vec3 offset{12.0, 0.0, 0.0};
+  for (int i = 0; i < a.size(); i++) all.add(Vec3::load(&a.x[3 * i]), a.m[i]);
+  Set moved;
+  for (int i = 0; i < b.size(); i++) {
+    moved.add(Vec3::load(&b.x[3 * i]) + offset, b.m[i]);
+    all.add(Vec3::load(&b.x[3 * i]) + offset, b.m[i]);
+  }
+  GravityOptions opt;
+  opt.theta = 0.7;
+  GravityTree ta(opt), tb(opt);
+  ta.build(a.size(), a.x.data(), a.m.data(), nullptr);
+  tb.build(moved.size(), moved.x.data(), moved.m.data(), nullptr);
+  auto bounds = [](const Set &s, Vec3 &lo, Vec3 &hi) {
+    lo = hi = Vec3::load(&s.x[0]);
+    for (int i = 0; i < s.size(); i++) {
+      const Vec3 p = Vec3::load(&s.x[3 * i]);
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+  };
+  Vec3 lo_a, hi_a, lo_b, hi_b;
+  bounds(a, lo_a, hi_a);
+  bounds(moved, lo_b, hi_b);
+  GravityExport from_b;
+  tb.export_for(lo_a, hi_a, from_b);
+  Field alone(a.size()), with_b(a.size());
+  GravityStats stats_alone, stats_with_b;
+  ta.evaluate({}, nullptr, alone.acc.data(), alone.pot.data(), &stats_alone);
+  ta.evaluate({&from_b}, nullptr, with_b.acc.data(), with_b.pot.data(), &stats_with_b);
+  const Field exact = direct_field(opt, all), one = tree_field(opt, all);
+  Field exact_a(a.size()), one_a(a.size());
+  for (int i = 0; i < a.size(); i++) {
+    for (int d = 0; d < 3; d++) {
+      exact_a.acc[3 * i + d] = exact.acc[3 * i + d];
+      one_a.acc[3 * i + d] = one.acc[3 * i + d];
+    }
+    exact_a.pot[i] = exact.pot[i];
+    one_a.pot[i] = one.pot[i];
+  }
+  // what clump b adds, against its exact value: a field whose size is ~1/144 of a's own
+  const Field exact_alone = direct_field(opt, a);
+  double da = 0.0, ra = 0.0;
+  for (int i = 0; i < a.size(); i++) {
+    const Vec3 from_b_exact = exact_a.a(i) - exact_alone.a(i);
+    da += norm2((with_b.a(i) - alone.a(i)) - from_b_exact);
+    ra += norm2(from_b_exact);
+  }
+  const double err_b = std::sqrt(da / ra);
+  const double e_let = rms_error(with_b, exact_a), e_one = rms_error(one_a, exact_a);
+  const double far_imported = (stats_with_b.far - stats_alone.far) / a.size();
+  std::printf("far cells per atom: %.0f of a's own, %.0f imported of %.0f imported cells; rms "
+              "error of b's field %.2e; total rms error LET %.2e, one tree %.2e\n",
+              stats_alone.far / a.size(), far_imported,
+              (stats_with_b.pc - stats_alone.pc) / a.size(), err_b, e_let, e_one);
+  EXPECT_GT(far_imported, 0.5 * (stats_with_b.pc - stats_alone.pc) / a.size());
+  EXPECT_LT(err_b, 1e-3);
+  EXPECT_LT(e_let, 1.5 * e_one);
+}
+
 // Two halves of a uniform ball (open) or of a uniform periodic box, split by a plane, so that
 // their boxes touch: each imports the other's locally essential tree for its whole box and
 // walks it per group. The interaction counts must stay close to one tree's (a flat export of
@@ -404,11 +472,12 @@ TEST(GravityTree, LocallyEssentialTreeOfTouchingHalves)
       double pot_one_let, pot_let, pot_one;
       const double acc_one_let = diff(merged, one, pot_one_let);
       const double acc_let = diff(merged, exact, pot_let), acc_one = diff(one, exact, pot_one);
-      std::printf("%s theta %.1f: pp/atom LET %.0f one tree %.0f, pc/atom LET %.0f one %.0f; "
-                  "exported %zu nodes %zu particles; rms error acc LET %.2e one %.2e, LET - "
-                  "one %.2e (pot %.2e)\n", periodic ? "periodic" : "open", theta,
-                  let_stats.pp / n, one_stats.pp / n, let_stats.pc / n, one_stats.pc / n,
-                  exported_nodes, exported_particles, acc_let, acc_one, acc_one_let, pot_one_let);
+      std::printf("%s theta %.1f: pp/atom LET %.0f one tree %.0f, pc/atom LET %.0f one %.0f "
+                  "(far LET %.0f one %.0f); exported %zu nodes %zu particles; rms error acc "
+                  "LET %.2e one %.2e, LET - one %.2e (pot %.2e)\n", periodic ? "periodic" : "open",
+                  theta, let_stats.pp / n, one_stats.pp / n, let_stats.pc / n, one_stats.pc / n,
+                  let_stats.far / n, one_stats.far / n, exported_nodes, exported_particles,
+                  acc_let, acc_one, acc_one_let, pot_one_let);
       if (theta == 0.0) {
         // every pair once, as particles: one tree's sum to round-off
         EXPECT_EQ(let_stats.pp, one_stats.pp);
@@ -425,6 +494,10 @@ TEST(GravityTree, LocallyEssentialTreeOfTouchingHalves)
       } else {
         // close to one tree's interaction counts (a flat export gave ~10x the pp terms)
         EXPECT_LT(let_stats.pp, 1.5 * one_stats.pp);
+        // imported cells act through local expansions too
+        if (!periodic && theta > 0.6) {
+          EXPECT_GT(let_stats.far, 0.0);
+        }
         EXPECT_LT(let_stats.pc, 1.5 * one_stats.pc);
         // within the tree error: the two trees' walks make the same opening tests as one's
         EXPECT_LT(acc_let, 1.5 * acc_one);

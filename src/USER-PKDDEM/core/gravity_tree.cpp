@@ -1,22 +1,15 @@
 #include "gravity_tree.h"
 
 #include "gravity_ewald.h"
+#include "local_expansion.h"
 #include "multipole.h"
+#include "simd_kernel.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
-
-// The interaction kernels are compiled three times by GCC on x86-64 Linux: for the baseline (SSE2) and
-// for x86-64-v3 (AVX2 + FMA) and x86-64-v4 (AVX-512), the one picked at load time.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define PKDDEM_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define PKDDEM_KERNEL
-#endif
-#define PKDDEM_INLINE inline __attribute__((always_inline))
 
 namespace pkddem {
 
@@ -99,9 +92,29 @@ struct Cells {
   int size() const { return static_cast<int>(x.size()); }
 };
 
+// Cells far enough from a group to act through one local expansion (local_expansion.h).
+struct FarCells {
+  std::vector<double> x, y, z;
+  std::vector<const double *> moments;    // local_moments of the raw moments
+  void clear()
+  {
+    x.clear();
+    y.clear();
+    z.clear();
+    moments.clear();
+  }
+  void add(double cx, double cy, double cz, const double *m)
+  {
+    x.push_back(cx);
+    y.push_back(cy);
+    z.push_back(cz);
+    moments.push_back(m);
+  }
+  int size() const { return static_cast<int>(x.size()); }
+};
+
 // The kernels take one target at a time and vectorise over the interaction list, summing in
 // vector lanes ("omp simd reduction", honoured through -fopenmp-simd without OpenMP).
-#define PKDDEM_PRAGMA(x) _Pragma(#x)
 #define PKDDEM_SIMD_SUM PKDDEM_PRAGMA(omp simd reduction(+ : sax, say, saz, spot))
 
 // ---- particle-particle kernels: d = source - target ----
@@ -467,12 +480,39 @@ PKDDEM_INLINE bool opens_far(const CellNode &cell, const double *cm, const doubl
 // ~10% less than 64 and ~20% less than 32 (and than a walk per bucket).
 constexpr int kGroup = 128;
 
+// An accepted cell acts through the group's local expansion when its centre of mass is more
+// than kFarRatio / theta half-diagonals of the group's box from the box's centre: the
+// expansion's relative error in the force, ~2 (half-diagonal / distance)^4, then falls with
+// theta like the multipoles' own.
+constexpr double kFarRatio = 4.0;
+
 }    // namespace
+
+// A walk group as the walk sees it: its box, largest softening, centre (the box's) and the
+// squared distance from that centre beyond which an accepted cell goes on the far list.
+struct GravityTree::WalkTarget {
+  double lo[3], hi[3];
+  double eps_max;
+  double centre[3];
+  double far2;
+};
 
 struct GravityTree::Lists {
   Sources particles;
   Cells cells;
+  FarCells far;
   std::vector<int> stack;
+  // an accepted cell with centre of mass (cx, cy, cz): far, or evaluated at each target
+  void add_cell(const WalkTarget &target, double cx, double cy, double cz, const float *field,
+                const double *folded)
+  {
+    const double dx = cx - target.centre[0], dy = cy - target.centre[1],
+                 dz = cz - target.centre[2];
+    if (dx * dx + dy * dy + dz * dz > target.far2)
+      far.add(cx, cy, cz, folded);
+    else
+      cells.add(cx, cy, cz, field);
+  }
 };
 
 GravityTree::GravityTree(const GravityOptions &options) : opt_(options)
@@ -622,6 +662,7 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
   moments_.assign(nodes_.size() * kMultipoleSize, 0.0);
   field_.assign(nodes_.size() * kMultipoleSize, 0.0);
   field_f_.assign(nodes_.size() * kMultipoleSize, 0.0f);
+  local_moments_.assign(nodes_.size() * kLocalTerms, 0.0);
   // children have larger indices than their parent: finish in reverse
   for (int i = static_cast<int>(nodes_.size()) - 1; i >= 0; i--) finish_node(i);
   // walk groups: the largest cells of at most kGroup particles (or leaves, if larger)
@@ -701,6 +742,7 @@ void GravityTree::finish_node(int index)
     nd.r_open2 = kInf;
   }
   multipole_field(mom, order, &field_[index * kMultipoleSize]);
+  local_moments(mom, order, &local_moments_[index * kLocalTerms]);
   float_field(&field_[index * kMultipoleSize], {float_sl_, float_sm_},
               &field_f_[index * kMultipoleSize]);
 }
@@ -715,10 +757,10 @@ bool GravityTree::accepts(const Node &cell, const Vec3 &shift, const double *lo,
   return true;
 }
 
-void GravityTree::walk(const double *lo, const double *hi, double target_eps_max,
-                       Lists &lists) const
+void GravityTree::walk(const WalkTarget &target, Lists &lists) const
 {
   if (nodes_.empty()) return;
+  const double *lo = target.lo, *hi = target.hi;
   const bool softened = opt_.softening != GravitySoftening::none;
   const int small = small_cell_limit(opt_.order);
   const Node *nodes = nodes_.data();
@@ -733,10 +775,10 @@ void GravityTree::walk(const double *lo, const double *hi, double target_eps_max
       const int index = lists.stack.back();
       lists.stack.pop_back();
       const Node &nd = nodes[index];
-      const bool accepted = opens_far(nd, nd.cm, blo, bhi, softened, target_eps_max);
+      const bool accepted = opens_far(nd, nd.cm, blo, bhi, softened, target.eps_max);
       if (accepted && nd.count > small) {
-        lists.cells.add(nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
-                        &field_f_[index * kMultipoleSize]);
+        lists.add_cell(target, nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
+                       &field_f_[index * kMultipoleSize], &local_moments_[index * kLocalTerms]);
       } else if (accepted || nd.left < 0) {
         const int k = nd.first;
         lists.particles.add_range(nd.count, &x_[k], &y_[k], &z_[k], &m_[k], &eps_[k], shift.x,
@@ -760,13 +802,14 @@ struct GravityTree::Imported {
   std::vector<Node> nodes;
   std::vector<int> roots;
   std::vector<float> field_f;    // 35 per node (zero for nodes never used as cells)
+  std::vector<double> local_moments;    // kLocalTerms per node, likewise
   Sources particles;
 };
 
-void GravityTree::walk_imported(const Imported &in, const double *lo, const double *hi,
-                                double target_eps_max, Lists &lists) const
+void GravityTree::walk_imported(const Imported &in, const WalkTarget &target, Lists &lists) const
 {
   if (in.roots.empty()) return;
+  const double *lo = target.lo, *hi = target.hi;
   const bool softened = opt_.softening != GravitySoftening::none;
   const int small = small_cell_limit(opt_.order);
   const Imported::Node *nodes = in.nodes.data();
@@ -777,12 +820,14 @@ void GravityTree::walk_imported(const Imported &in, const double *lo, const doub
     lists.stack.pop_back();
     const Imported::Node &nd = nodes[index];
     // (the image shift already in cm)
-    const bool accepted = opens_far(nd, nd.cm, lo, hi, softened, target_eps_max);
+    const bool accepted = opens_far(nd, nd.cm, lo, hi, softened, target.eps_max);
     // a childless node without particles was accepted for the whole target box (it fails
     // here by round-off at most, as the box and its groups' boxes are the same doubles)
     const bool bare = nd.child < 0 && nd.first < 0;
     if ((accepted && nd.count > small) || bare) {
-      lists.cells.add(nd.cm[0], nd.cm[1], nd.cm[2], &in.field_f[size_t(index) * kMultipoleSize]);
+      lists.add_cell(target, nd.cm[0], nd.cm[1], nd.cm[2],
+                     &in.field_f[size_t(index) * kMultipoleSize],
+                     &in.local_moments[size_t(index) * kLocalTerms]);
     } else if (nd.first >= 0) {
       for (int k = nd.first; k < nd.first + nd.count; k++)
         lists.particles.add(p.x[k], p.y[k], p.z[k], p.m[k], p.eps[k]);
@@ -881,6 +926,7 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
       if (e) total += e->nodes.size();
     in.nodes.reserve(total);
     in.field_f.assign(total * kMultipoleSize, 0.0f);
+    in.local_moments.assign(total * kLocalTerms, 0.0);
     double field[kMultipoleSize];
     for (const GravityExport *e : imported) {
       if (!e) continue;
@@ -913,6 +959,7 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
         if (nd.first < 0 || nd.count > small) {    // may be used as a cell
           multipole_field(rec.cell.moments, opt_.order, field);
           float_field(field, units, &in.field_f[(base + i) * kMultipoleSize]);
+          local_moments(rec.cell.moments, opt_.order, &in.local_moments[(base + i) * kLocalTerms]);
         }
         in.nodes.push_back(nd);
       }
@@ -925,7 +972,12 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
   t.resize((max_group + kLanes - 1) / kLanes * kLanes);
   Lists lists;
   FloatTargets ft;
-  double pp = 0.0, pc = 0.0;
+  double pp = 0.0, pc = 0.0, far = 0.0;
+  // Far cells act through the group's local expansion, but not with Plummer softening (its
+  // accepted cells keep a softened monopole).
+  const bool local_far = opt_.theta > 0.0 && opt_.softening != GravitySoftening::plummer;
+  const double far_ratio = kFarRatio / std::max(opt_.theta, 1e-300);
+  const double far_ratio2 = far_ratio * far_ratio;
   for (int group : groups_) {
     const Node &nd = nodes_[group];
     t.n = nd.count;
@@ -938,16 +990,34 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
       t.eps[i] = eps_[k];
       t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0;
     }
+    WalkTarget target;
+    double half_diagonal2 = 0.0;
+    for (int d = 0; d < 3; d++) {
+      target.lo[d] = nd.lo[d];
+      target.hi[d] = nd.hi[d];
+      target.centre[d] = 0.5 * (nd.lo[d] + nd.hi[d]);
+      half_diagonal2 += 0.25 * (nd.hi[d] - nd.lo[d]) * (nd.hi[d] - nd.lo[d]);
+    }
+    target.eps_max = nd.eps_max;
+    target.far2 = local_far ? half_diagonal2 * far_ratio2 : kInf;
     lists.particles.clear();
     lists.cells.clear();
-    walk(nd.lo, nd.hi, nd.eps_max, lists);
-    walk_imported(in, nd.lo, nd.hi, nd.eps_max, lists);
+    lists.far.clear();
+    walk(target, lists);
+    walk_imported(in, target, lists);
     run_pp(opt_.softening, t, lists.particles, float_sl_);
-    const double centre[3] = {0.5 * (nd.lo[0] + nd.hi[0]), 0.5 * (nd.lo[1] + nd.hi[1]),
-                              0.5 * (nd.lo[2] + nd.hi[2])};
-    run_pc(opt_, t, ft, lists.cells, centre, units);
+    run_pc(opt_, t, ft, lists.cells, target.centre, units);
+    if (lists.far.size() > 0) {
+      double local[kLocalTerms] = {};
+      local_add_cells(lists.far.size(), lists.far.x.data(), lists.far.y.data(),
+                      lists.far.z.data(), lists.far.moments.data(), opt_.order, target.centre,
+                      local);
+      local_evaluate(local, target.centre, t.n, t.x.data(), t.y.data(), t.z.data(), t.ax.data(),
+                     t.ay.data(), t.az.data(), t.pot.data());
+    }
     pp += double(nd.count) * lists.particles.size();
-    pc += double(nd.count) * lists.cells.size();
+    pc += double(nd.count) * (lists.cells.size() + lists.far.size());
+    far += double(nd.count) * lists.far.size();
     for (int i = 0; i < nd.count; i++) {
       const int k = nd.first + i;
       double self = 0.0;    // the kernels' r = 0 self pair of a softened particle
@@ -985,6 +1055,7 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
   if (stats) {
     stats->pp += pp;
     stats->pc += pc;
+    stats->far += far;
     stats->build_seconds += build_seconds_;
     stats->walk_seconds += now() - start;
   }

@@ -14,6 +14,12 @@
 // particle of the group; otherwise it is opened, and an opened leaf's particles go on the
 // p-list. Accepted cells with few particles also go on the p-list: that is exact and cheaper
 // than a multipole. theta = 0 opens everything (exact direct summation).
+// Far cells: an accepted cell whose centre of mass lies beyond 4 / theta half-diagonals of the
+// group's box from the box's centre is not evaluated at each target: its moments are Taylor-
+// expanded about the box's centre (local_expansion.h, FMM's multipole-to-local step), the
+// group sums those expansions, and each target evaluates one polynomial. The expansion's own
+// error, ~2 (theta / 4)^4 of that cell's force at most, falls with theta like the multipoles'.
+// Not with Plummer softening (its accepted cells keep a softened monopole).
 // Precision: particle-particle terms are double (1/sqrt from a float seed and a Newton step,
 // relative error ~1e-14); cell-particle terms are evaluated in single precision in scaled
 // units, adding ~1e-7 rms relative force error, far below the multipole truncation error.
@@ -59,6 +65,7 @@ struct GravityOptions {
 
 struct GravityStats {
   double pp = 0, pc = 0;    // particle-particle and particle-cell interactions summed over targets
+  double far = 0;           // those of pc made through the groups' local expansions
   double build_seconds = 0, walk_seconds = 0;
 };
 
@@ -153,14 +160,14 @@ class GravityTree {
   };
   struct Lists;
   struct Imported;
+  struct WalkTarget;
 
   int build_node(int first, int count, int depth);
   void finish_node(int index);
   bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;
-  void walk(const double *lo, const double *hi, double target_eps_max, Lists &lists) const;
-  void walk_imported(const Imported &in, const double *lo, const double *hi,
-                     double target_eps_max, Lists &lists) const;
+  void walk(const WalkTarget &target, Lists &lists) const;
+  void walk_imported(const Imported &in, const WalkTarget &target, Lists &lists) const;
   void export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max, const Vec3 &shift,
                       GravityExport &out) const;
   int shift_count() const
@@ -181,6 +188,7 @@ class GravityTree {
   std::vector<double> field_;                    // 35 per node, multipole_field
   std::vector<int> groups_;                      // cells whose particles share one walk
   std::vector<float> field_f_;                   // 35 per node, field_ in float kernel units
+  std::vector<double> local_moments_;            // kLocalTerms per node (local_expansion.h)
   double float_sl_ = 1.0, float_sm_ = 1.0;       // those units: powers of two ~ 1/size, 1/mass
 };
 
