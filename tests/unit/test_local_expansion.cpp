@@ -71,9 +71,11 @@ void local_at(const std::vector<Cell> &cells, const Vec3 &centre, const Vec3 &ta
   const double ctr[3] = {centre.x, centre.y, centre.z};
   local_add_cells(static_cast<int>(cells.size()), cx.data(), cy.data(), cz.data(), mom.data(), 4,
                   ctr, local);
+  double full[kLocalSize] = {};
+  local_expand(local, full);
   pot = 0.0;
   double ax = 0.0, ay = 0.0, az = 0.0;
-  local_evaluate(local, ctr, 1, &target.x, &target.y, &target.z, &ax, &ay, &az, &pot);
+  local_evaluate(full, ctr, 1, &target.x, &target.y, &target.z, &ax, &ay, &az, &pot);
   acc = {ax, ay, az};
 }
 
@@ -180,4 +182,28 @@ TEST(LocalExpansion, SumsAnyNumberOfCells)
   // multipole truncation (0.5 / 10)^5 and local (0.4 / 10)^5: both ~1e-7 .. 1e-6
   EXPECT_NEAR(pot_all, pot_direct, 1e-5 * std::fabs(pot_direct));
   EXPECT_LT(norm(acc_all - acc_direct), 1e-4 * norm(acc_direct));
+}
+
+TEST(LocalExpansion, ShiftIsExact)
+{
+  // An expansion is a polynomial: moved to another centre it gives the same values everywhere.
+  std::vector<Vec3> x;
+  std::vector<double> m;
+  const Cell c = make_cell(30, {9.0, 4.0, -6.0}, 1.0, 8, x, m);
+  std::vector<double> folded(kLocalTerms);
+  local_moments(c.moments.data(), 4, folded.data());
+  const double *f = folded.data();
+  const double centre[3] = {0.1, 0.2, -0.3}, shift[3] = {0.35, -0.2, 0.15};
+  const double moved[3] = {centre[0] + shift[0], centre[1] + shift[1], centre[2] + shift[2]};
+  double independent[kLocalTerms] = {}, full[kLocalSize] = {}, shifted[kLocalSize] = {};
+  local_add_cells(1, &c.cm.x, &c.cm.y, &c.cm.z, &f, 4, centre, independent);
+  local_expand(independent, full);
+  local_shift(full, shift, shifted);
+  const double tx[3] = {0.4, -0.1, 0.6}, ty[3] = {0.0, 0.5, -0.4}, tz[3] = {-0.3, 0.2, 0.1};
+  double a0[3][4] = {}, a1[3][4] = {};
+  for (int i = 0; i < 3; i++) {
+    local_evaluate(full, centre, 1, &tx[i], &ty[i], &tz[i], &a0[i][0], &a0[i][1], &a0[i][2], &a0[i][3]);
+    local_evaluate(shifted, moved, 1, &tx[i], &ty[i], &tz[i], &a1[i][0], &a1[i][1], &a1[i][2], &a1[i][3]);
+    for (int k = 0; k < 4; k++) EXPECT_NEAR(a1[i][k], a0[i][k], 1e-13 * std::fabs(a0[i][3]) * (k < 3 ? 0.1 : 1.0)) << i << " " << k;
+  }
 }

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <limits>
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -569,8 +570,23 @@ struct GravityTree::WalkTarget {
   double lo[3], hi[3];
   double eps_max;
   double centre[3];
+  double radius;    // half the box's diagonal
   double far2;
 };
+
+struct GravityTree::Check {
+  int node;     // in this tree (shift >= 0) or in the imported forest (shift < 0)
+  int shift;    // image shift of this tree's node
+};
+
+namespace {
+inline bool far_from(const GravityTree::WalkTarget &target, const double *cm)
+{
+  const double dx = cm[0] - target.centre[0], dy = cm[1] - target.centre[1],
+               dz = cm[2] - target.centre[2];
+  return dx * dx + dy * dy + dz * dz > target.far2;
+}
+}    // namespace
 
 struct GravityTree::Lists {
   Sources particles;
@@ -581,9 +597,8 @@ struct GravityTree::Lists {
   void add_cell(const WalkTarget &target, double cx, double cy, double cz, const float *field,
                 const double *folded)
   {
-    const double dx = cx - target.centre[0], dy = cy - target.centre[1],
-                 dz = cz - target.centre[2];
-    if (dx * dx + dy * dy + dz * dz > target.far2)
+    const double cm[3] = {cx, cy, cz};
+    if (far_from(target, cm))
       far.add(cx, cy, cz, folded);
     else
       cells.add(cx, cy, cz, field);
@@ -832,40 +847,6 @@ bool GravityTree::accepts(const Node &cell, const Vec3 &shift, const double *lo,
   return true;
 }
 
-void GravityTree::walk(const WalkTarget &target, Lists &lists) const
-{
-  if (nodes_.empty()) return;
-  const double *lo = target.lo, *hi = target.hi;
-  const bool softened = opt_.softening != GravitySoftening::none;
-  const int small = small_cell_limit(opt_.order);
-  const Node *nodes = nodes_.data();
-  for (int s = 0; s < shift_count(); s++) {
-    const Vec3 shift = shift_vector(s);
-    // the target box moved by -shift instead of every cell by +shift (the same test as accepts)
-    const double blo[3] = {lo[0] - shift.x, lo[1] - shift.y, lo[2] - shift.z};
-    const double bhi[3] = {hi[0] - shift.x, hi[1] - shift.y, hi[2] - shift.z};
-    lists.stack.clear();
-    lists.stack.push_back(0);
-    while (!lists.stack.empty()) {
-      const int index = lists.stack.back();
-      lists.stack.pop_back();
-      const Node &nd = nodes[index];
-      const bool accepted = opens_far(nd, nd.cm, blo, bhi, softened, target.eps_max);
-      if (accepted && nd.count > small) {
-        lists.add_cell(target, nd.cm[0] + shift.x, nd.cm[1] + shift.y, nd.cm[2] + shift.z,
-                       &field_f_[index * kMultipoleSize], &local_moments_[index * kLocalTerms]);
-      } else if (accepted || nd.left < 0) {
-        const int k = nd.first;
-        lists.particles.add_range(nd.count, &x_[k], &y_[k], &z_[k], &m_[k], &eps_[k], shift.x,
-                                  shift.y, shift.z);
-      } else {
-        lists.stack.push_back(nd.right);
-        lists.stack.push_back(nd.left);
-      }
-    }
-  }
-}
-
 // The imported trees of evaluate, flattened into one forest with the fields of its cells in
 // this tree's float units.
 struct GravityTree::Imported {
@@ -881,35 +862,238 @@ struct GravityTree::Imported {
   Sources particles;
 };
 
-void GravityTree::walk_imported(const Imported &in, const WalkTarget &target, Lists &lists) const
+// The state of one evaluate: the imported forest, the lists, the targets, the checklists of
+// the descent (one per depth; a deque, so deeper levels do not move shallower ones) and the
+// counts.
+struct GravityTree::Descent {
+  Descent(const Imported &imported, double *acc_out, double *pot_out, const FloatUnits &u,
+          bool use_local, double ratio2)
+      : in(imported), acc(acc_out), pot(pot_out), units(u), local_far(use_local),
+        far_ratio2(ratio2)
+  {
+  }
+  const Imported &in;
+  double *acc, *pot;
+  FloatUnits units;
+  bool local_far;
+  double far_ratio2;
+  std::vector<Vec3> shifts;
+  Lists lists;
+  Targets t;
+  FloatTargets ft;
+  std::deque<std::vector<Check>> kept;
+  double pp = 0.0, pc = 0.0, far = 0.0;
+};
+
+GravityTree::WalkTarget GravityTree::walk_target(const Node &nd, const Descent &d) const
 {
-  if (in.roots.empty()) return;
-  const double *lo = target.lo, *hi = target.hi;
+  WalkTarget target;
+  double half_diagonal2 = 0.0;
+  for (int k = 0; k < 3; k++) {
+    target.lo[k] = nd.lo[k];
+    target.hi[k] = nd.hi[k];
+    target.centre[k] = 0.5 * (nd.lo[k] + nd.hi[k]);
+    half_diagonal2 += 0.25 * (nd.hi[k] - nd.lo[k]) * (nd.hi[k] - nd.lo[k]);
+  }
+  target.radius = std::sqrt(half_diagonal2);
+  target.eps_max = nd.eps_max;
+  target.far2 = d.local_far ? half_diagonal2 * d.far_ratio2 : kInf;
+  return target;
+}
+
+// The opening test of a checklist entry for a target box: the cell is used (accepted, or bare:
+// an imported cell accepted for this rank's whole box), its particles are (a leaf, or a cell
+// of a few), or it must be opened.
+enum class Verdict { cell, particles, open };
+
+template <class CellNode>
+PKDDEM_INLINE Verdict judge(const CellNode &nd, const double *cm, const GravityTree::WalkTarget &t,
+                            bool softened, int small, bool leaf, bool bare)
+{
+  const bool accepted = opens_far(nd, cm, t.lo, t.hi, softened, t.eps_max);
+  if ((accepted && nd.count > small) || bare) return Verdict::cell;
+  if (accepted || leaf) return Verdict::particles;
+  return Verdict::open;
+}
+
+void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
+                       std::vector<Check> &kept, Descent &d) const
+{
   const bool softened = opt_.softening != GravitySoftening::none;
   const int small = small_cell_limit(opt_.order);
-  const Imported::Node *nodes = in.nodes.data();
-  const Sources &p = in.particles;
-  lists.stack.assign(in.roots.rbegin(), in.roots.rend());
-  while (!lists.stack.empty()) {
-    const int index = lists.stack.back();
-    lists.stack.pop_back();
-    const Imported::Node &nd = nodes[index];
-    // (the image shift already in cm)
-    const bool accepted = opens_far(nd, nd.cm, lo, hi, softened, target.eps_max);
-    // a childless node without particles was accepted for the whole target box (it fails
-    // here by round-off at most, as the box and its groups' boxes are the same doubles)
-    const bool bare = nd.child < 0 && nd.first < 0;
-    if ((accepted && nd.count > small) || bare) {
-      lists.add_cell(target, nd.cm[0], nd.cm[1], nd.cm[2],
-                     &in.field_f[size_t(index) * kMultipoleSize],
-                     &in.local_moments[size_t(index) * kLocalTerms]);
-    } else if (nd.first >= 0) {
-      for (int k = nd.first; k < nd.first + nd.count; k++)
-        lists.particles.add(p.x[k], p.y[k], p.z[k], p.m[k], p.eps[k]);
+  std::vector<Check> work(list.rbegin(), list.rend());
+  kept.clear();
+  d.lists.far.clear();
+  while (!work.empty()) {
+    const Check e = work.back();
+    work.pop_back();
+    if (e.shift >= 0) {
+      const Node &nd = nodes_[e.node];
+      const Vec3 &S = d.shifts[e.shift];
+      const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
+      const Verdict v = judge(nd, cm, target, softened, small, nd.left < 0, false);
+      if (v == Verdict::cell && far_from(target, cm)) {
+        d.lists.far.add(cm[0], cm[1], cm[2], &local_moments_[size_t(e.node) * kLocalTerms]);
+      } else if (v == Verdict::open && nd.bmax > target.radius) {    // the larger one opens
+        work.push_back({nd.right, e.shift});
+        work.push_back({nd.left, e.shift});
+      } else {
+        kept.push_back(e);
+      }
     } else {
-      lists.stack.push_back(nd.child + 1);
-      lists.stack.push_back(nd.child);
+      const Imported::Node &nd = d.in.nodes[e.node];
+      const bool bare = nd.child < 0 && nd.first < 0;
+      const Verdict v = judge(nd, nd.cm, target, softened, small, nd.child < 0, bare);
+      if (v == Verdict::cell && far_from(target, nd.cm)) {
+        d.lists.far.add(nd.cm[0], nd.cm[1], nd.cm[2], &d.in.local_moments[size_t(e.node) * kLocalTerms]);
+      } else if (v == Verdict::open && nd.bmax > target.radius) {
+        work.push_back({nd.child + 1, -1});
+        work.push_back({nd.child, -1});
+      } else {
+        kept.push_back(e);
+      }
     }
+  }
+}
+
+void GravityTree::walk(const WalkTarget &target, const std::vector<Check> &list, Descent &d) const
+{
+  const bool softened = opt_.softening != GravitySoftening::none;
+  const int small = small_cell_limit(opt_.order);
+  Lists &lists = d.lists;
+  const Sources &p = d.in.particles;
+  std::vector<Check> work(list.rbegin(), list.rend());
+  while (!work.empty()) {
+    const Check e = work.back();
+    work.pop_back();
+    if (e.shift >= 0) {
+      const Node &nd = nodes_[e.node];
+      const Vec3 &S = d.shifts[e.shift];
+      const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
+      switch (judge(nd, cm, target, softened, small, nd.left < 0, false)) {
+        case Verdict::cell:
+          lists.add_cell(target, cm[0], cm[1], cm[2], &field_f_[size_t(e.node) * kMultipoleSize],
+                         &local_moments_[size_t(e.node) * kLocalTerms]);
+          break;
+        case Verdict::particles: {
+          const int k = nd.first;
+          lists.particles.add_range(nd.count, &x_[k], &y_[k], &z_[k], &m_[k], &eps_[k], S.x, S.y,
+                                    S.z);
+          break;
+        }
+        case Verdict::open:
+          work.push_back({nd.right, e.shift});
+          work.push_back({nd.left, e.shift});
+          break;
+      }
+    } else {
+      const Imported::Node &nd = d.in.nodes[e.node];
+      const bool bare = nd.child < 0 && nd.first < 0;
+      Verdict v = judge(nd, nd.cm, target, softened, small, nd.child < 0, bare);
+      if (v == Verdict::particles && nd.first < 0) v = Verdict::cell;    // a bad link
+      switch (v) {
+        case Verdict::cell:
+          lists.add_cell(target, nd.cm[0], nd.cm[1], nd.cm[2],
+                         &d.in.field_f[size_t(e.node) * kMultipoleSize],
+                         &d.in.local_moments[size_t(e.node) * kLocalTerms]);
+          break;
+        case Verdict::particles:
+          for (int k = nd.first; k < nd.first + nd.count; k++)
+            lists.particles.add(p.x[k], p.y[k], p.z[k], p.m[k], p.eps[k]);
+          break;
+        case Verdict::open:
+          work.push_back({nd.child + 1, -1});
+          work.push_back({nd.child, -1});
+          break;
+      }
+    }
+  }
+}
+
+void GravityTree::descend(int index, const double *parent_local, const double *parent_centre,
+                          const std::vector<Check> &list, size_t depth, Descent &d) const
+{
+  const Node &nd = nodes_[index];
+  const WalkTarget target = walk_target(nd, d);
+  double local[kLocalSize] = {};
+  bool has_local = false;
+  if (parent_local) {
+    const double shift[3] = {target.centre[0] - parent_centre[0],
+                             target.centre[1] - parent_centre[1],
+                             target.centre[2] - parent_centre[2]};
+    local_shift(parent_local, shift, local);
+    has_local = true;
+  }
+  if (nd.left < 0 || nd.count <= kGroup) {
+    evaluate_group(nd, target, list, has_local ? local : nullptr, d);
+    return;
+  }
+  if (d.kept.size() <= depth) d.kept.resize(depth + 1);
+  std::vector<Check> &kept = d.kept[depth];
+  sift(target, list, kept, d);
+  if (d.lists.far.size() > 0) {
+    double independent[kLocalTerms] = {};
+    local_add_cells(d.lists.far.size(), d.lists.far.x.data(), d.lists.far.y.data(),
+                    d.lists.far.z.data(), d.lists.far.moments.data(), opt_.order, target.centre,
+                    independent);
+    local_expand(independent, local);
+    has_local = true;
+    d.pc += double(nd.count) * d.lists.far.size();
+    d.far += double(nd.count) * d.lists.far.size();
+  }
+  descend(nd.left, has_local ? local : nullptr, target.centre, kept, depth + 1, d);
+  descend(nd.right, has_local ? local : nullptr, target.centre, kept, depth + 1, d);
+}
+
+void GravityTree::evaluate_group(const Node &nd, const WalkTarget &target,
+                                 const std::vector<Check> &list, double *local, Descent &d) const
+{
+  Targets &t = d.t;
+  Lists &lists = d.lists;
+  t.n = nd.count;
+  t.padded = (t.n + kLanes - 1) / kLanes * kLanes;
+  for (int i = 0; i < t.padded; i++) {
+    const int k = nd.first + (i < t.n ? i : 0);
+    t.x[i] = x_[k];
+    t.y[i] = y_[k];
+    t.z[i] = z_[k];
+    t.eps[i] = eps_[k];
+    t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0;
+  }
+  lists.particles.clear();
+  lists.cells.clear();
+  lists.far.clear();
+  walk(target, list, d);
+  run_pp(opt_.softening, t, lists.particles, float_sl_);
+  run_pc(opt_, t, d.ft, lists.cells, target.centre, d.units);
+  double full[kLocalSize] = {};
+  if (local) std::memcpy(full, local, sizeof full);
+  if (lists.far.size() > 0) {
+    double independent[kLocalTerms] = {};
+    local_add_cells(lists.far.size(), lists.far.x.data(), lists.far.y.data(), lists.far.z.data(),
+                    lists.far.moments.data(), opt_.order, target.centre, independent);
+    local_expand(independent, full);
+  }
+  if (local || lists.far.size() > 0)
+    local_evaluate(full, target.centre, t.n, t.x.data(), t.y.data(), t.z.data(), t.ax.data(),
+                   t.ay.data(), t.az.data(), t.pot.data());
+  d.pp += double(nd.count) * lists.particles.size();
+  d.pc += double(nd.count) * (lists.cells.size() + lists.far.size());
+  d.far += double(nd.count) * lists.far.size();
+  for (int i = 0; i < nd.count; i++) {
+    const int k = nd.first + i;
+    double self = 0.0;    // the kernels' r = 0 self pair of a softened particle
+    if (eps_[k] > 0.0) {
+      if (opt_.softening == GravitySoftening::spline) self = -kSplineSelf * m_[k] / eps_[k];
+      if (opt_.softening == GravitySoftening::plummer) self = -m_[k] / eps_[k];
+    }
+    const int out = perm_[k];
+    if (d.acc) {
+      d.acc[3 * out] += opt_.G * t.ax[i];
+      d.acc[3 * out + 1] += opt_.G * t.ay[i];
+      d.acc[3 * out + 2] += opt_.G * t.az[i];
+    }
+    if (d.pot) d.pot[out] += opt_.G * (t.pot[i] - self);
   }
 }
 
@@ -1041,73 +1225,21 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
     }
   }
 
-  Targets t;
+  // Far cells act through local expansions, but not with Plummer softening (its accepted
+  // cells keep a softened monopole).
+  const double far_ratio = kFarRatio / std::max(opt_.theta, 1e-300);
+  Descent d(in, acc, pot, units, opt_.theta > 0.0 && opt_.softening != GravitySoftening::plummer,
+            far_ratio * far_ratio);
   int max_group = 0;
   for (int g : groups_) max_group = std::max(max_group, nodes_[g].count);
-  t.resize((max_group + kLanes - 1) / kLanes * kLanes);
-  Lists lists;
-  FloatTargets ft;
-  double pp = 0.0, pc = 0.0, far = 0.0;
-  // Far cells act through the group's local expansion, but not with Plummer softening (its
-  // accepted cells keep a softened monopole).
-  const bool local_far = opt_.theta > 0.0 && opt_.softening != GravitySoftening::plummer;
-  const double far_ratio = kFarRatio / std::max(opt_.theta, 1e-300);
-  const double far_ratio2 = far_ratio * far_ratio;
-  for (int group : groups_) {
-    const Node &nd = nodes_[group];
-    t.n = nd.count;
-    t.padded = (t.n + kLanes - 1) / kLanes * kLanes;
-    for (int i = 0; i < t.padded; i++) {
-      const int k = nd.first + (i < t.n ? i : 0);
-      t.x[i] = x_[k];
-      t.y[i] = y_[k];
-      t.z[i] = z_[k];
-      t.eps[i] = eps_[k];
-      t.ax[i] = t.ay[i] = t.az[i] = t.pot[i] = 0.0;
-    }
-    WalkTarget target;
-    double half_diagonal2 = 0.0;
-    for (int d = 0; d < 3; d++) {
-      target.lo[d] = nd.lo[d];
-      target.hi[d] = nd.hi[d];
-      target.centre[d] = 0.5 * (nd.lo[d] + nd.hi[d]);
-      half_diagonal2 += 0.25 * (nd.hi[d] - nd.lo[d]) * (nd.hi[d] - nd.lo[d]);
-    }
-    target.eps_max = nd.eps_max;
-    target.far2 = local_far ? half_diagonal2 * far_ratio2 : kInf;
-    lists.particles.clear();
-    lists.cells.clear();
-    lists.far.clear();
-    walk(target, lists);
-    walk_imported(in, target, lists);
-    run_pp(opt_.softening, t, lists.particles, float_sl_);
-    run_pc(opt_, t, ft, lists.cells, target.centre, units);
-    if (lists.far.size() > 0) {
-      double local[kLocalTerms] = {};
-      local_add_cells(lists.far.size(), lists.far.x.data(), lists.far.y.data(),
-                      lists.far.z.data(), lists.far.moments.data(), opt_.order, target.centre,
-                      local);
-      local_evaluate(local, target.centre, t.n, t.x.data(), t.y.data(), t.z.data(), t.ax.data(),
-                     t.ay.data(), t.az.data(), t.pot.data());
-    }
-    pp += double(nd.count) * lists.particles.size();
-    pc += double(nd.count) * (lists.cells.size() + lists.far.size());
-    far += double(nd.count) * lists.far.size();
-    for (int i = 0; i < nd.count; i++) {
-      const int k = nd.first + i;
-      double self = 0.0;    // the kernels' r = 0 self pair of a softened particle
-      if (eps_[k] > 0.0) {
-        if (opt_.softening == GravitySoftening::spline) self = -kSplineSelf * m_[k] / eps_[k];
-        if (opt_.softening == GravitySoftening::plummer) self = -m_[k] / eps_[k];
-      }
-      const int out = perm_[k];
-      if (acc) {
-        acc[3 * out] += opt_.G * t.ax[i];
-        acc[3 * out + 1] += opt_.G * t.ay[i];
-        acc[3 * out + 2] += opt_.G * t.az[i];
-      }
-      if (pot) pot[out] += opt_.G * (t.pot[i] - self);
-    }
+  d.t.resize((max_group + kLanes - 1) / kLanes * kLanes);
+  for (int s = 0; s < shift_count(); s++) d.shifts.push_back(shift_vector(s));
+  if (!nodes_.empty()) {
+    // the root's checklist: this tree under every image shift, and the imported roots
+    std::vector<Check> roots;
+    for (int s = 0; s < shift_count(); s++) roots.push_back({0, s});
+    for (int r : in.roots) roots.push_back({r, -1});
+    descend(0, nullptr, nullptr, roots, 0, d);
   }
 
   if (opt_.periodic && n_ > 0) {
@@ -1128,9 +1260,9 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
     }
   }
   if (stats) {
-    stats->pp += pp;
-    stats->pc += pc;
-    stats->far += far;
+    stats->pp += d.pp;
+    stats->pc += d.pc;
+    stats->far += d.far;
     stats->build_seconds += build_seconds_;
     stats->walk_seconds += now() - start;
   }

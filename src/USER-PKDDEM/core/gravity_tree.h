@@ -160,14 +160,25 @@ class GravityTree {
   };
   struct Lists;
   struct Imported;
-  struct WalkTarget;
+  struct Check;
+  struct Descent;
 
+ public:
+  struct WalkTarget;    // (public for the cpp's helpers; not part of the interface)
+
+ private:
   int build_node(int first, int count, int depth);
   void finish_node(int index);
   bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;
-  void walk(const WalkTarget &target, Lists &lists) const;
-  void walk_imported(const Imported &in, const WalkTarget &target, Lists &lists) const;
+  WalkTarget walk_target(const Node &nd, const Descent &d) const;
+  void descend(int index, const double *parent_local, const double *parent_centre,
+               const std::vector<Check> &list, size_t depth, Descent &d) const;
+  void sift(const WalkTarget &target, const std::vector<Check> &list, std::vector<Check> &kept,
+            Descent &d) const;
+  void walk(const WalkTarget &target, const std::vector<Check> &list, Descent &d) const;
+  void evaluate_group(const Node &nd, const WalkTarget &target, const std::vector<Check> &list,
+                      double *local, Descent &d) const;
   void export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max, const Vec3 &shift,
                       GravityExport &out) const;
   int shift_count() const

@@ -16,8 +16,6 @@ namespace {
 // One more row, kTaylorSize, is kept zero and stands for a multi-index with a negative entry.
 constexpr int kTaylorOrder = kLocalOrder + kMultipoleMaxOrder;
 constexpr int kTaylorSize = multipole_size(kTaylorOrder);
-// All coefficients of an expansion (in multipole.h's layout when kLocalOrder is 4).
-constexpr int kLocalFull = multipole_size(kLocalOrder);
 static_assert(kLocalOrder == kMultipoleMaxOrder,
               "independent moments and coefficients share one index set");
 // Cells per block of the coefficient kernel: its vector lanes.
@@ -43,7 +41,13 @@ struct LocalTables {
   // D^(n + m) of the independent n and m (the moments by degree: those to order o are the
   // first (o + 1)^2)
   int m2l_k[kLocalTerms][kLocalTerms];
-  int mono_parent[kLocalFull], mono_axis[kLocalFull];    // y^j = y^parent * y_axis
+  int mono_parent[kLocalSize], mono_axis[kLocalSize];    // y^j = y^parent * y_axis
+  struct ShiftTerm {
+    int from, power;    // coefficient k, shift monomial k - n
+    double coef;        // C(k, n)
+  };
+  std::vector<ShiftTerm> shift;    // by output n
+  int shift_end[kLocalSize + 1];
   int grad_index[3][multipole_size(kLocalOrder - 1)];    // entry of y^j y_d
   double grad_factor[3][multipole_size(kLocalOrder - 1)];
   double factorial[kTaylorSize];    // multi-index k! = a! b! c!
@@ -72,7 +76,7 @@ struct LocalTables {
     for (int k = 0; k < kTaylorSize; k++)
       factorial[k] = fact(exps[k][0]) * fact(exps[k][1]) * fact(exps[k][2]);
     int j = 0;
-    for (int k = 0; k < kLocalFull; k++)
+    for (int k = 0; k < kLocalSize; k++)
       if (exps[k][2] <= 1) independent[j++] = k;
     for (int d = 0; d <= kTaylorOrder; d++) {
       for (int k = multipole_offset(d); k < multipole_offset(d + 1); k++) {
@@ -99,8 +103,24 @@ struct LocalTables {
         const int *en = exps[independent[n]], *em = exps[independent[m]];
         m2l_k[n][m] = at(en[0] + em[0], en[1] + em[1], en[2] + em[2]);
       }
+    auto binomial = [](int n, int k) {
+      double c = 1.0;
+      for (int q = 1; q <= k; q++) c = c * (n - k + q) / q;
+      return c;
+    };
+    for (int n = 0; n < kLocalSize; n++) {
+      shift_end[n] = static_cast<int>(shift.size());
+      const int *en = exps[n];
+      for (int k = 0; k < kLocalSize; k++) {
+        const int *ek = exps[k];
+        if (ek[0] < en[0] || ek[1] < en[1] || ek[2] < en[2]) continue;
+        shift.push_back({k, at(ek[0] - en[0], ek[1] - en[1], ek[2] - en[2]),
+                         binomial(ek[0], en[0]) * binomial(ek[1], en[1]) * binomial(ek[2], en[2])});
+      }
+    }
+    shift_end[kLocalSize] = static_cast<int>(shift.size());
     mono_parent[0] = mono_axis[0] = 0;
-    for (int k = 1; k < kLocalFull; k++) {
+    for (int k = 1; k < kLocalSize; k++) {
       const int *e = exps[k];
       const int d = e[0] > 0 ? 0 : (e[1] > 0 ? 1 : 2);
       mono_parent[k] = at(e[0] - (d == 0), e[1] - (d == 1), e[2] - (d == 2));
@@ -166,10 +186,10 @@ PKDDEM_KERNEL void evaluate_block(const LocalTables &t, const double *__restrict
                                   double *__restrict value, double *__restrict gx,
                                   double *__restrict gy, double *__restrict gz)
 {
-  alignas(64) double mono[kLocalFull * kTargetBlock];
+  alignas(64) double mono[kLocalSize * kTargetBlock];
   const double *axis[3] = {yx, yy, yz};
   for (int lane = 0; lane < kTargetBlock; lane++) mono[lane] = 1.0;
-  for (int j = 1; j < kLocalFull; j++) {
+  for (int j = 1; j < kLocalSize; j++) {
     const double *p = mono + t.mono_parent[j] * kTargetBlock, *c = axis[t.mono_axis[j]];
     PKDDEM_PRAGMA(omp simd)
     for (int lane = 0; lane < kTargetBlock; lane++) mono[j * kTargetBlock + lane] = p[lane] * c[lane];
@@ -177,7 +197,7 @@ PKDDEM_KERNEL void evaluate_block(const LocalTables &t, const double *__restrict
   constexpr int kGrad = multipole_size(kLocalOrder - 1);
   alignas(64) double v[kTargetBlock] = {}, x[kTargetBlock] = {}, y[kTargetBlock] = {},
                      z[kTargetBlock] = {};
-  for (int j = 0; j < kLocalFull; j++) {
+  for (int j = 0; j < kLocalSize; j++) {
     const double *mj = mono + j * kTargetBlock;
     const double lj = local[j];
     PKDDEM_PRAGMA(omp simd)
@@ -253,21 +273,40 @@ void local_add_cells(int count, const double *cx, const double *cy, const double
   }
 }
 
-void local_evaluate(const double *local, const double *centre, int n, const double *x,
+void local_expand(const double *independent, double *full)
+{
+  const LocalTables &t = local_tables();
+  // from D^k = k! L_k, the dependent ones by Laplace's equation
+  // (D^(k + 2 e_z) = -D^(k + 2 e_x) - D^(k + 2 e_y)), in order of rising z exponent
+  double d[kTaylorSize + 1] = {};
+  for (int j = 0; j < kLocalTerms; j++) d[t.independent[j]] = independent[j];
+  for (int c = 2; c <= kLocalOrder; c++)
+    for (int k = 0; k < kLocalSize; k++) {
+      const int *e = t.exps[k];
+      if (e[2] == c) d[k] = -d[t.at(e[0] + 2, e[1], c - 2)] - d[t.at(e[0], e[1] + 2, c - 2)];
+    }
+  for (int k = 0; k < kLocalSize; k++) full[k] += d[k] / t.factorial[k];
+}
+
+void local_shift(const double *full, const double *shift, double *out)
+{
+  const LocalTables &t = local_tables();
+  double power[kLocalSize];    // shift^k
+  power[0] = 1.0;
+  for (int k = 1; k < kLocalSize; k++) power[k] = power[t.mono_parent[k]] * shift[t.mono_axis[k]];
+  for (int n = 0; n < kLocalSize; n++) {
+    double sum = 0.0;
+    for (int q = t.shift_end[n]; q < t.shift_end[n + 1]; q++)
+      sum += t.shift[q].coef * power[t.shift[q].power] * full[t.shift[q].from];
+    out[n] += sum;
+  }
+}
+
+void local_evaluate(const double *full, const double *centre, int n, const double *x,
                     const double *y, const double *z, double *ax, double *ay, double *az,
                     double *pot)
 {
   const LocalTables &t = local_tables();
-  // all 35 coefficients: from D^k = k! L_k, the dependent ones by Laplace's equation
-  // (D^(k + 2 e_z) = -D^(k + 2 e_x) - D^(k + 2 e_y)), in order of rising z exponent
-  double d[kTaylorSize + 1] = {}, full[kLocalFull];
-  for (int j = 0; j < kLocalTerms; j++) d[t.independent[j]] = local[j];
-  for (int c = 2; c <= kLocalOrder; c++)
-    for (int k = 0; k < kLocalFull; k++) {
-      const int *e = t.exps[k];
-      if (e[2] == c) d[k] = -d[t.at(e[0] + 2, e[1], c - 2)] - d[t.at(e[0], e[1] + 2, c - 2)];
-    }
-  for (int k = 0; k < kLocalFull; k++) full[k] = d[k] / t.factorial[k];
   constexpr int kGrad = multipole_size(kLocalOrder - 1);
   double grad[3 * kGrad];    // the gradient's coefficients, degree <= 3, per axis
   for (int a = 0; a < 3; a++)

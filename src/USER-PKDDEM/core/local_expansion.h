@@ -11,8 +11,11 @@
 // evaluate one polynomial instead of every far cell.
 // 1/r is harmonic, so only the entries with a z exponent of 0 or 1 are independent: moments are
 // folded into those once per cell (local_moments: 25 numbers, not 35) and expansions are
-// summed in them (25 coefficients); local_evaluate restores the others from Laplace's equation.
+// summed in them (25 coefficients); local_expand restores the others from Laplace's equation.
 // That halves the work per far cell.
+// A full expansion (kLocalSize coefficients of y^n, multipole.h's layout) can be moved to
+// another centre exactly (local_shift: it is a polynomial), so an expansion made for a large
+// cell of targets serves every cell inside it.
 #ifndef PKDDEM_CORE_LOCAL_EXPANSION_H
 #define PKDDEM_CORE_LOCAL_EXPANSION_H
 
@@ -23,6 +26,8 @@ namespace pkddem {
 constexpr int kLocalOrder = 4;
 // Independent entries of degrees 0..4 (z exponent 0 or 1): 1 + 3 + 5 + 7 + 9.
 constexpr int kLocalTerms = (kLocalOrder + 1) * (kLocalOrder + 1);
+// All coefficients, degrees 0..4.
+constexpr int kLocalSize = multipole_size(kLocalOrder);
 
 // A cell's raw moments (orders 0..order) folded into the kLocalTerms numbers local_add_cells
 // takes (with the signs and factorials of L_n's sum).
@@ -36,10 +41,16 @@ void local_add_cells(int count, const double *cx, const double *cy, const double
                      const double *const *folded, int order, const double *centre,
                      double *local);
 
-// For n targets at (x, y, z): the expansion's value V = sum_n L_n (target - centre)^n (local as
-// local_add_cells leaves it) and
-// gradient: pot[i] -= V (if pot) and a[i] += grad V (the tree's units: G = 1, pot per unit mass).
-void local_evaluate(const double *local, const double *centre, int n, const double *x,
+// full[0..kLocalSize) += the expansion whose independent coefficients local_add_cells summed.
+void local_expand(const double *independent, double *full);
+
+// out[0..kLocalSize) += the expansion `full` about a centre c, re-expressed about c + shift.
+void local_shift(const double *full, const double *shift, double *out);
+
+// For n targets at (x, y, z): the value V = sum_n L_n (target - centre)^n of a full expansion
+// and its gradient: pot[i] -= V (if pot) and a[i] += grad V (the tree's units: G = 1, pot per
+// unit mass).
+void local_evaluate(const double *full, const double *centre, int n, const double *x,
                     const double *y, const double *z, double *ax, double *ay, double *az,
                     double *pot);
 
