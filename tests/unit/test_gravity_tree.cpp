@@ -330,7 +330,7 @@ TEST(GravityTree, DistantClumpsActThroughLocalExpansions)
     all.add(Vec3::load(&b.x[3 * i]) + offset, b.m[i]);
   }
   GravityOptions opt;
-  opt.theta = 0.7;
+  opt.theta = 0.5;
   GravityTree ta(opt), tb(opt);
   ta.build(a.size(), a.x.data(), a.m.data(), nullptr);
   tb.build(moved.size(), moved.x.data(), moved.m.data(), nullptr);
@@ -377,7 +377,9 @@ TEST(GravityTree, DistantClumpsActThroughLocalExpansions)
               stats_alone.far / a.size(), far_imported,
               (stats_with_b.pc - stats_alone.pc) / a.size(), err_b, e_let, e_one);
   EXPECT_GT(far_imported, 0.5 * (stats_with_b.pc - stats_alone.pc) / a.size());
-  EXPECT_LT(err_b, 1e-3);
+  // measured 1.7e-4 (the expansions' bound is 2 (theta / 3)^4 = 1.5e-3 for the nearest far
+  // cells); with the imported cells' moments cut to the dipole it is 9.3e-4
+  EXPECT_LT(err_b, 5e-4);
   EXPECT_LT(e_let, 1.5 * e_one);
 }
 

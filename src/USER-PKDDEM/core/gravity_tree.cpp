@@ -556,11 +556,12 @@ PKDDEM_INLINE bool opens_far(const CellNode &cell, const double *cm, const doubl
 // ~10% less than 64 and ~20% less than 32 (and than a walk per bucket).
 constexpr int kGroup = 128;
 
-// An accepted cell acts through the group's local expansion when its centre of mass is more
-// than kFarRatio / theta half-diagonals of the group's box from the box's centre: the
-// expansion's relative error in the force, ~2 (half-diagonal / distance)^4, then falls with
-// theta like the multipoles' own.
-constexpr double kFarRatio = 4.0;
+// An accepted cell acts through a local expansion when its centre of mass is more than
+// kFarRatio / theta half-diagonals of the target cell's box from the box's centre: the
+// expansion's relative error in that cell's force, at most ~2 (half-diagonal / distance)^4,
+// then falls with theta like the multipoles' own. Measured on Plummer spheres of 1e4..1e6 at
+// rms errors 1e-3 and 5e-5: 3 costs 5-10% less than 4, 2.5 and 6 more.
+constexpr double kFarRatio = 3.0;
 
 }    // namespace
 

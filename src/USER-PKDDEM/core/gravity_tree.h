@@ -14,12 +14,16 @@
 // particle of the group; otherwise it is opened, and an opened leaf's particles go on the
 // p-list. Accepted cells with few particles also go on the p-list: that is exact and cheaper
 // than a multipole. theta = 0 opens everything (exact direct summation).
-// Far cells: an accepted cell whose centre of mass lies beyond 4 / theta half-diagonals of the
-// group's box from the box's centre is not evaluated at each target: its moments are Taylor-
-// expanded about the box's centre (local_expansion.h, FMM's multipole-to-local step), the
-// group sums those expansions, and each target evaluates one polynomial. The expansion's own
-// error, ~2 (theta / 4)^4 of that cell's force at most, falls with theta like the multipoles'.
-// Not with Plummer softening (its accepted cells keep a softened monopole).
+// Far cells: the walk descends the tree of targets with a checklist (pkdgrav3's scheme). At a
+// cell of targets T, a checklist cell that T's box accepts and whose centre of mass lies beyond
+// 3 / theta half-diagonals of T's box from its centre is Taylor-expanded about T's centre
+// (local_expansion.h, FMM's multipole-to-local step); T's expansion is shifted to its children
+// and summed with theirs down to the groups, where each target evaluates one polynomial. A
+// checklist cell that T must open is opened there when it is the larger of the two (B_max
+// against T's half-diagonal), otherwise passed down; the groups walk what is left as above.
+// The expansion adds at most ~2 (theta / 3)^4 of a far cell's force (far less in practice),
+// falling with theta like the multipoles' error. Not with Plummer softening (its accepted cells
+// keep a softened monopole).
 // Precision: particle-particle terms are double (1/sqrt from a float seed and a Newton step,
 // relative error ~1e-14); cell-particle terms are evaluated in single precision in scaled
 // units, adding ~1e-7 rms relative force error, far below the multipole truncation error.
