@@ -244,9 +244,13 @@ def check(res):
 
     def judge(name, diff, se, detail):
         nonlocal ok
-        z = diff / se if se > 0 else math.copysign(math.inf, diff)
-        verdict = "PASS" if z >= SIGNIFICANT else ("FAIL" if z <= -SIGNIFICANT else
-                                                  "WITHIN SCATTER")
+        if se > 0:
+            z = diff / se
+            verdict = "PASS" if z >= SIGNIFICANT else ("FAIL" if z <= -SIGNIFICANT else
+                                                      "WITHIN SCATTER")
+        else:    # one bed (--beds N 1): no scatter to judge a difference against
+            verdict = "WITHIN SCATTER"
+            detail += " (one bed: the scatter is not measured)"
         ok &= verdict == "PASS"
         print(f"{verdict} {name}: {detail}")
 
