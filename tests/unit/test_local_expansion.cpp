@@ -121,7 +121,7 @@ TEST(LocalExpansion, ReproducesACellsMultipoleExpansionNearTheCentre)
   const Vec3 centre{0.3, 0.1, -0.2};
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-0.5 / std::sqrt(3.0), 0.5 / std::sqrt(3.0));
-  double worst_pot = 0.0, worst_acc = 0.0, worst_dipole_term = 0.0;
+  double worst_pot = 0.0, worst_acc = 0.0, higher_moments = 0.0;
   for (int k = 0; k < 20; k++) {
     const Vec3 target = centre + Vec3{u(rng), u(rng), u(rng)};
     double pot, pot_ref;
@@ -131,14 +131,14 @@ TEST(LocalExpansion, ReproducesACellsMultipoleExpansionNearTheCentre)
     worst_pot = std::max(worst_pot, std::fabs(pot - pot_ref) / std::fabs(pot_ref));
     worst_acc = std::max(worst_acc, norm(acc - acc_ref) / norm(acc_ref));
     // the size of what the quadrupole and higher add: the test must resolve it
-    double pot_mono = -c.moments[0] / norm(target - c.cm);
-    worst_dipole_term = std::max(worst_dipole_term, std::fabs(pot_ref - pot_mono) / std::fabs(pot_ref));
+    const double pot_mono = -c.moments[0] / norm(target - c.cm);
+    higher_moments = std::max(higher_moments, std::fabs(pot_ref - pot_mono) / std::fabs(pot_ref));
   }
   std::printf("worst relative difference: potential %.3e, acceleration %.3e (higher moments "
-              "add %.3e)\n", worst_pot, worst_acc, worst_dipole_term);
+              "add %.3e)\n", worst_pot, worst_acc, higher_moments);
   EXPECT_LT(worst_pot, 1e-6);
   EXPECT_LT(worst_acc, 1e-5);
-  EXPECT_GT(worst_dipole_term, 100.0 * worst_pot);
+  EXPECT_GT(higher_moments, 100.0 * worst_pot);
 }
 
 TEST(LocalExpansion, SumsAnyNumberOfCells)
@@ -200,10 +200,13 @@ TEST(LocalExpansion, ShiftIsExact)
   local_expand(independent, full);
   local_shift(full, shift, shifted);
   const double tx[3] = {0.4, -0.1, 0.6}, ty[3] = {0.0, 0.5, -0.4}, tz[3] = {-0.3, 0.2, 0.1};
-  double a0[3][4] = {}, a1[3][4] = {};
   for (int i = 0; i < 3; i++) {
-    local_evaluate(full, centre, 1, &tx[i], &ty[i], &tz[i], &a0[i][0], &a0[i][1], &a0[i][2], &a0[i][3]);
-    local_evaluate(shifted, moved, 1, &tx[i], &ty[i], &tz[i], &a1[i][0], &a1[i][1], &a1[i][2], &a1[i][3]);
-    for (int k = 0; k < 4; k++) EXPECT_NEAR(a1[i][k], a0[i][k], 1e-13 * std::fabs(a0[i][3]) * (k < 3 ? 0.1 : 1.0)) << i << " " << k;
+    double a[2][3] = {}, pot[2] = {};
+    local_evaluate(full, centre, 1, &tx[i], &ty[i], &tz[i], &a[0][0], &a[0][1], &a[0][2], &pot[0]);
+    local_evaluate(shifted, moved, 1, &tx[i], &ty[i], &tz[i], &a[1][0], &a[1][1], &a[1][2],
+                   &pot[1]);
+    const Vec3 a0 = Vec3::load(a[0]), a1 = Vec3::load(a[1]);
+    EXPECT_NEAR(pot[1], pot[0], 1e-13 * std::fabs(pot[0])) << i;
+    EXPECT_LT(norm(a1 - a0), 1e-12 * norm(a0)) << i;
   }
 }

@@ -231,7 +231,8 @@ __attribute__((target("avx2,fma"))) void pp_avx2(
         const __m256d h = _mm256_mul_pd(half, _mm256_add_pd(E, _mm256_loadu_pd(se + j)));
         r2 = _mm256_fmadd_pd(h, h, r2);
       }
-      const __m128 seed = _mm_rsqrt_ps(_mm_max_ps(_mm256_cvtpd_ps(_mm256_mul_pd(r2, vscale2)), smallest));
+      const __m128 scaled = _mm256_cvtpd_ps(_mm256_mul_pd(r2, vscale2));
+      const __m128 seed = _mm_rsqrt_ps(_mm_max_ps(scaled, smallest));
       const __m256d half_r2 = _mm256_mul_pd(half, r2);
       __m256d y = _mm256_mul_pd(_mm256_cvtps_pd(seed), vscale);
       y = _mm256_mul_pd(y, _mm256_fnmadd_pd(half_r2, _mm256_mul_pd(y, y), three_halves));
@@ -581,12 +582,30 @@ struct GravityTree::Check {
 };
 
 namespace {
-inline bool far_from(const GravityTree::WalkTarget &target, const double *cm)
+
+// Whether a cell with centre of mass cm is beyond sqrt(far2) of a target cell's centre.
+inline bool far_from(const double *centre, double far2, const double *cm)
 {
-  const double dx = cm[0] - target.centre[0], dy = cm[1] - target.centre[1],
-               dz = cm[2] - target.centre[2];
-  return dx * dx + dy * dy + dz * dz > target.far2;
+  const double dx = cm[0] - centre[0], dy = cm[1] - centre[1], dz = cm[2] - centre[2];
+  return dx * dx + dy * dy + dz * dz > far2;
 }
+
+// The opening test of a checklist entry for a target box lo..hi: the cell is used (accepted,
+// or bare: an imported cell accepted for this rank's whole box), its particles are (a leaf, or
+// a cell of a few), or it must be opened.
+enum class Verdict { cell, particles, open };
+
+template <class CellNode>
+PKDDEM_INLINE Verdict judge(const CellNode &nd, const double *cm, const double *lo,
+                            const double *hi, double target_eps_max, bool softened, int small,
+                            bool leaf, bool bare)
+{
+  const bool accepted = opens_far(nd, cm, lo, hi, softened, target_eps_max);
+  if ((accepted && nd.count > small) || bare) return Verdict::cell;
+  if (accepted || leaf) return Verdict::particles;
+  return Verdict::open;
+}
+
 }    // namespace
 
 struct GravityTree::Lists {
@@ -599,7 +618,7 @@ struct GravityTree::Lists {
                 const double *folded)
   {
     const double cm[3] = {cx, cy, cz};
-    if (far_from(target, cm))
+    if (far_from(target.centre, target.far2, cm))
       far.add(cx, cy, cz, folded);
     else
       cells.add(cx, cy, cz, field);
@@ -902,21 +921,6 @@ GravityTree::WalkTarget GravityTree::walk_target(const Node &nd, const Descent &
   return target;
 }
 
-// The opening test of a checklist entry for a target box: the cell is used (accepted, or bare:
-// an imported cell accepted for this rank's whole box), its particles are (a leaf, or a cell
-// of a few), or it must be opened.
-enum class Verdict { cell, particles, open };
-
-template <class CellNode>
-PKDDEM_INLINE Verdict judge(const CellNode &nd, const double *cm, const GravityTree::WalkTarget &t,
-                            bool softened, int small, bool leaf, bool bare)
-{
-  const bool accepted = opens_far(nd, cm, t.lo, t.hi, softened, t.eps_max);
-  if ((accepted && nd.count > small) || bare) return Verdict::cell;
-  if (accepted || leaf) return Verdict::particles;
-  return Verdict::open;
-}
-
 void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
                        std::vector<Check> &kept, Descent &d) const
 {
@@ -932,8 +936,9 @@ void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
       const Node &nd = nodes_[e.node];
       const Vec3 &S = d.shifts[e.shift];
       const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
-      const Verdict v = judge(nd, cm, target, softened, small, nd.left < 0, false);
-      if (v == Verdict::cell && far_from(target, cm)) {
+      const Verdict v =
+          judge(nd, cm, target.lo, target.hi, target.eps_max, softened, small, nd.left < 0, false);
+      if (v == Verdict::cell && far_from(target.centre, target.far2, cm)) {
         d.lists.far.add(cm[0], cm[1], cm[2], &local_moments_[size_t(e.node) * kLocalTerms]);
       } else if (v == Verdict::open && nd.bmax > target.radius) {    // the larger one opens
         work.push_back({nd.right, e.shift});
@@ -944,9 +949,11 @@ void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
     } else {
       const Imported::Node &nd = d.in.nodes[e.node];
       const bool bare = nd.child < 0 && nd.first < 0;
-      const Verdict v = judge(nd, nd.cm, target, softened, small, nd.child < 0, bare);
-      if (v == Verdict::cell && far_from(target, nd.cm)) {
-        d.lists.far.add(nd.cm[0], nd.cm[1], nd.cm[2], &d.in.local_moments[size_t(e.node) * kLocalTerms]);
+      const Verdict v = judge(nd, nd.cm, target.lo, target.hi, target.eps_max, softened, small,
+                              nd.child < 0, bare);
+      if (v == Verdict::cell && far_from(target.centre, target.far2, nd.cm)) {
+        d.lists.far.add(nd.cm[0], nd.cm[1], nd.cm[2],
+                        &d.in.local_moments[size_t(e.node) * kLocalTerms]);
       } else if (v == Verdict::open && nd.bmax > target.radius) {
         work.push_back({nd.child + 1, -1});
         work.push_back({nd.child, -1});
@@ -971,7 +978,8 @@ void GravityTree::walk(const WalkTarget &target, const std::vector<Check> &list,
       const Node &nd = nodes_[e.node];
       const Vec3 &S = d.shifts[e.shift];
       const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
-      switch (judge(nd, cm, target, softened, small, nd.left < 0, false)) {
+      switch (judge(nd, cm, target.lo, target.hi, target.eps_max, softened, small, nd.left < 0,
+                    false)) {
         case Verdict::cell:
           lists.add_cell(target, cm[0], cm[1], cm[2], &field_f_[size_t(e.node) * kMultipoleSize],
                          &local_moments_[size_t(e.node) * kLocalTerms]);
@@ -990,7 +998,8 @@ void GravityTree::walk(const WalkTarget &target, const std::vector<Check> &list,
     } else {
       const Imported::Node &nd = d.in.nodes[e.node];
       const bool bare = nd.child < 0 && nd.first < 0;
-      Verdict v = judge(nd, nd.cm, target, softened, small, nd.child < 0, bare);
+      Verdict v = judge(nd, nd.cm, target.lo, target.hi, target.eps_max, softened, small,
+                        nd.child < 0, bare);
       if (v == Verdict::particles && nd.first < 0) v = Verdict::cell;    // a bad link
       switch (v) {
         case Verdict::cell:

@@ -166,12 +166,8 @@ class GravityTree {
   struct Imported;
   struct Check;
   struct Descent;
+  struct WalkTarget;
 
- public:
-  struct WalkTarget;    // (public for the cpp's helpers; not part of the interface)
-
- private:
-  int build_node(int first, int count, int depth);
   void finish_node(int index);
   bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;

@@ -192,7 +192,8 @@ PKDDEM_KERNEL void evaluate_block(const LocalTables &t, const double *__restrict
   for (int j = 1; j < kLocalSize; j++) {
     const double *p = mono + t.mono_parent[j] * kTargetBlock, *c = axis[t.mono_axis[j]];
     PKDDEM_PRAGMA(omp simd)
-    for (int lane = 0; lane < kTargetBlock; lane++) mono[j * kTargetBlock + lane] = p[lane] * c[lane];
+    for (int lane = 0; lane < kTargetBlock; lane++)
+      mono[j * kTargetBlock + lane] = p[lane] * c[lane];
   }
   constexpr int kGrad = multipole_size(kLocalOrder - 1);
   alignas(64) double v[kTargetBlock] = {}, x[kTargetBlock] = {}, y[kTargetBlock] = {},
