@@ -467,6 +467,165 @@ PcKernel pc_kernel(int order, bool soft_monopole)
   return soft_monopole ? soft[order] : plain[order];
 }
 
+// Scales of the single-precision kernels (see FloatTargets).
+struct FloatUnits {
+  double sl = 1.0, sm = 1.0;    // powers of two: length and mass factors
+  double acc() const { return sl * sl / sm; }
+  double pot() const { return sl / sm; }
+};
+
+// Targets first .. first + nt of t as float offsets from centre in units u.
+void fill_float_targets(const Targets &t, int first, int nt, const double *centre,
+                        const FloatUnits &u, FloatTargets &ft)
+{
+  for (int i = 0; i < nt; i++) {
+    ft.x[i] = static_cast<float>((t.x[first + i] - centre[0]) * u.sl);
+    ft.y[i] = static_cast<float>((t.y[first + i] - centre[1]) * u.sl);
+    ft.z[i] = static_cast<float>((t.z[first + i] - centre[2]) * u.sl);
+    ft.e[i] = static_cast<float>(t.eps[first + i] * u.sl);
+  }
+}
+
+// ---- particle-particle kernel in single precision (theta > 0) ----
+// As pkdgrav3 does: the p-list and the targets as float offsets from the group's centre (in
+// the cell kernel's units), partial sums over kPpChunk sources in float, then double. A pair's
+// separation then carries an absolute error of ~1e-7 of the distance to the centre, so its
+// force a relative one of ~2e-7 (group size / separation): far below the tree error for all
+// but the closest unsoftened pairs, and 3.5x faster than double on a Zen 2 core. theta = 0
+// (exact summation) keeps the double kernels.
+constexpr int kPpChunk = 128;
+
+template <bool Plummer>
+PKDDEM_INLINE void pp_float_body(int nt, const FloatTargets &t, double *__restrict ax,
+                                 double *__restrict ay, double *__restrict az,
+                                 double *__restrict pot, int ns, const float *__restrict sx,
+                                 const float *__restrict sy, const float *__restrict sz,
+                                 const float *__restrict sm, const float *__restrict se,
+                                 double acc_unit, double pot_unit)
+{
+  for (int i = 0; i < nt; i++) {
+    const float X = t.x[i], Y = t.y[i], Z = t.z[i], E = t.e[i];
+    double dax = 0.0, day = 0.0, daz = 0.0, dpot = 0.0;
+    for (int first = 0; first < ns; first += kPpChunk) {
+      const int end = std::min(ns, first + kPpChunk);
+      float sax = 0.0f, say = 0.0f, saz = 0.0f, spot = 0.0f;
+      PKDDEM_SIMD_SUM
+      for (int j = first; j < end; j++) {
+        const float dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
+        float r2 = dx * dx + dy * dy + dz * dz;
+        if constexpr (Plummer) {
+          const float h = 0.5f * (E + se[j]);
+          r2 += h * h;
+        }
+        const float ir = 1.0f / std::sqrt(std::max(r2, std::numeric_limits<float>::min()));
+        const float w = r2 > 0.0f ? sm[j] : 0.0f;    // self pair: nothing
+        const float mir = w * ir, mir3 = mir * ir * ir;
+        sax += dx * mir3;
+        say += dy * mir3;
+        saz += dz * mir3;
+        spot -= mir;
+      }
+      dax += sax;
+      day += say;
+      daz += saz;
+      dpot += spot;
+    }
+    ax[i] += acc_unit * dax;
+    ay[i] += acc_unit * day;
+    az[i] += acc_unit * daz;
+    pot[i] += pot_unit * dpot;
+  }
+}
+
+using PpFloatKernel = void (*)(int, const FloatTargets &, double *, double *, double *, double *,
+                               int, const float *, const float *, const float *, const float *,
+                               const float *, double, double);
+
+PKDDEM_KERNEL void pp_float_newton(int nt, const FloatTargets &t, double *ax, double *ay,
+                                   double *az, double *pot, int ns, const float *sx,
+                                   const float *sy, const float *sz, const float *sm,
+                                   const float *se, double acc_unit, double pot_unit)
+{
+  pp_float_body<false>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit, pot_unit);
+}
+
+PKDDEM_KERNEL void pp_float_plummer(int nt, const FloatTargets &t, double *ax, double *ay,
+                                    double *az, double *pot, int ns, const float *sx,
+                                    const float *sy, const float *sz, const float *sm,
+                                    const float *se, double acc_unit, double pot_unit)
+{
+  pp_float_body<true>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit, pot_unit);
+}
+
+#ifdef PKDDEM_PP_AVX2
+bool avx2_is_widest()
+{
+  static const bool widest = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+      !__builtin_cpu_supports("avx512f");
+  return widest;
+}
+
+__attribute__((target("avx2,fma"))) inline double sum_lanes(__m256 v)
+{
+  alignas(32) float lane[8];
+  _mm256_store_ps(lane, v);
+  double sum = 0.0;
+  for (float l : lane) sum += l;
+  return sum;
+}
+
+// pp_float_body for AVX2 + FMA: rsqrtps and one Newton step (relative error ~2e-7) instead
+// of the compiler's square root and divide. ns must be a multiple of 8 (FloatSources pads).
+template <bool Plummer>
+__attribute__((target("avx2,fma"))) void pp_float_avx2(
+    int nt, const FloatTargets &t, double *ax, double *ay, double *az, double *pot, int ns,
+    const float *sx, const float *sy, const float *sz, const float *sm, const float *se,
+    double acc_unit, double pot_unit)
+{
+  const __m256 half = _mm256_set1_ps(0.5f), three_halves = _mm256_set1_ps(1.5f),
+               zero = _mm256_setzero_ps(),
+               smallest = _mm256_set1_ps(std::numeric_limits<float>::min());
+  for (int i = 0; i < nt; i++) {
+    const __m256 X = _mm256_set1_ps(t.x[i]), Y = _mm256_set1_ps(t.y[i]),
+                 Z = _mm256_set1_ps(t.z[i]), E = _mm256_set1_ps(t.e[i]);
+    double dax = 0.0, day = 0.0, daz = 0.0, dpot = 0.0;
+    for (int first = 0; first < ns; first += kPpChunk) {
+      const int end = std::min(ns, first + kPpChunk);
+      __m256 sax = zero, say = zero, saz = zero, spot = zero;
+      for (int j = first; j < end; j += 8) {
+        const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(sx + j), X);
+        const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(sy + j), Y);
+        const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(sz + j), Z);
+        __m256 r2 = _mm256_fmadd_ps(dz, dz, _mm256_fmadd_ps(dy, dy, _mm256_mul_ps(dx, dx)));
+        if (Plummer) {
+          const __m256 h = _mm256_mul_ps(half, _mm256_add_ps(E, _mm256_loadu_ps(se + j)));
+          r2 = _mm256_fmadd_ps(h, h, r2);
+        }
+        const __m256 r2_safe = _mm256_max_ps(r2, smallest);
+        __m256 y = _mm256_rsqrt_ps(r2_safe);
+        y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2_safe), _mm256_mul_ps(y, y),
+                                              three_halves));
+        const __m256 w = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_loadu_ps(sm + j));
+        const __m256 mir = _mm256_mul_ps(w, y);
+        const __m256 mir3 = _mm256_mul_ps(mir, _mm256_mul_ps(y, y));
+        sax = _mm256_fmadd_ps(dx, mir3, sax);
+        say = _mm256_fmadd_ps(dy, mir3, say);
+        saz = _mm256_fmadd_ps(dz, mir3, saz);
+        spot = _mm256_sub_ps(spot, mir);
+      }
+      dax += sum_lanes(sax);
+      day += sum_lanes(say);
+      daz += sum_lanes(saz);
+      dpot += sum_lanes(spot);
+    }
+    ax[i] += acc_unit * dax;
+    ay[i] += acc_unit * day;
+    az[i] += acc_unit * daz;
+    pot[i] += pot_unit * dpot;
+  }
+}
+#endif
+
 void run_pp(GravitySoftening softening, Targets &t, const Sources &s, double sl)
 {
   if (s.size() == 0) return;
@@ -474,22 +633,13 @@ void run_pp(GravitySoftening softening, Targets &t, const Sources &s, double sl)
       ? pp_newton
       : (softening == GravitySoftening::plummer ? pp_plummer : pp_spline);
 #ifdef PKDDEM_PP_AVX2
-  static const bool avx2_widest = __builtin_cpu_supports("avx2") &&
-      __builtin_cpu_supports("fma") && !__builtin_cpu_supports("avx512f");
-  if (avx2_widest && softening == GravitySoftening::none) kernel = pp_avx2<false>;
-  if (avx2_widest && softening == GravitySoftening::plummer) kernel = pp_avx2<true>;
+  if (avx2_is_widest() && softening == GravitySoftening::none) kernel = pp_avx2<false>;
+  if (avx2_is_widest() && softening == GravitySoftening::plummer) kernel = pp_avx2<true>;
 #endif
   kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
          t.az.data(), t.pot.data(), s.size(), s.x.data(), s.y.data(), s.z.data(), s.m.data(),
          s.eps.data(), sl * sl, sl);
 }
-
-// Scales of the single-precision cell-particle terms (see FloatTargets).
-struct FloatUnits {
-  double sl = 1.0, sm = 1.0;    // powers of two: length and mass factors
-  double acc() const { return sl * sl / sm; }
-  double pot() const { return sl / sm; }
-};
 
 // t.n targets, padded to t.padded (a multiple of kLanes, and so is kMaxTargets).
 void run_pc(const GravityOptions &opt, Targets &t, FloatTargets &ft, const Cells &c,
@@ -500,15 +650,54 @@ void run_pc(const GravityOptions &opt, Targets &t, FloatTargets &ft, const Cells
   const PcKernel kernel = pc_kernel(order, opt.softening == GravitySoftening::plummer);
   for (int first = 0; first < t.padded; first += kMaxTargets) {
     const int nt = std::min(kMaxTargets, t.padded - first);
-    for (int i = 0; i < nt; i++) {
-      ft.x[i] = static_cast<float>((t.x[first + i] - centre[0]) * u.sl);
-      ft.y[i] = static_cast<float>((t.y[first + i] - centre[1]) * u.sl);
-      ft.z[i] = static_cast<float>((t.z[first + i] - centre[2]) * u.sl);
-      ft.e[i] = static_cast<float>(t.eps[first + i] * u.sl);
-    }
+    fill_float_targets(t, first, nt, centre, u, ft);
     kernel(nt, ft, t.ax.data() + first, t.ay.data() + first, t.az.data() + first,
            t.pot.data() + first, c.size(), c.x.data(), c.y.data(), c.z.data(), c.field.data(),
            centre, u.sl, u.acc(), u.pot());
+  }
+}
+
+// The p-list in single precision for the float particle kernel, in the float units, as offsets
+// from the group's centre, padded to a multiple of kPpPad with massless sources far away.
+constexpr int kPpPad = 8;
+struct FloatSources {
+  std::vector<float> x, y, z, m, e;
+  int padded = 0;
+  void assign(const Sources &s, const double *centre, const FloatUnits &u)
+  {
+    const int n = s.size();
+    padded = (n + kPpPad - 1) / kPpPad * kPpPad;
+    for (auto *v : {&x, &y, &z, &m, &e}) v->resize(padded);
+    for (int j = 0; j < n; j++) {
+      x[j] = static_cast<float>((s.x[j] - centre[0]) * u.sl);
+      y[j] = static_cast<float>((s.y[j] - centre[1]) * u.sl);
+      z[j] = static_cast<float>((s.z[j] - centre[2]) * u.sl);
+      m[j] = static_cast<float>(s.m[j] * u.sm);
+      e[j] = static_cast<float>(s.eps[j] * u.sl);
+    }
+    for (int j = n; j < padded; j++) {
+      x[j] = y[j] = z[j] = 1e15f;    // r^2 ~ 1e30: finite in float
+      m[j] = e[j] = 0.0f;
+    }
+  }
+};
+
+void run_pp_float(GravitySoftening softening, Targets &t, FloatTargets &ft,
+                  FloatSources &fs, const Sources &s, const double *centre, const FloatUnits &u)
+{
+  if (s.size() == 0) return;
+  fs.assign(s, centre, u);
+  const bool plummer = softening == GravitySoftening::plummer;
+  PpFloatKernel kernel = plummer ? pp_float_plummer : pp_float_newton;
+#ifdef PKDDEM_PP_AVX2
+  if (avx2_is_widest()) kernel = plummer ? pp_float_avx2<true> : pp_float_avx2<false>;
+#endif
+  for (int first = 0; first < t.n; first += kMaxTargets) {
+    const int nt = std::min(kMaxTargets, t.n - first);
+    fill_float_targets(t, first, nt, centre, u, ft);
+    kernel(nt, ft, t.ax.data() + first, t.ay.data() + first, t.az.data() + first,
+           t.pot.data() + first, fs.padded, fs.x.data(), fs.y.data(), fs.z.data(), fs.m.data(),
+           fs.e.data(), u.acc(), u.pot());
   }
 }
 
@@ -901,6 +1090,7 @@ struct GravityTree::Descent {
   Lists lists;
   Targets t;
   FloatTargets ft;
+  FloatSources float_particles;
   std::deque<std::vector<Check>> kept;
   double pp = 0.0, pc = 0.0, far = 0.0;
 };
@@ -1074,7 +1264,11 @@ void GravityTree::evaluate_group(const Node &nd, const WalkTarget &target,
   lists.cells.clear();
   lists.far.clear();
   walk(target, list, d);
-  run_pp(opt_.softening, t, lists.particles, float_sl_);
+  if (opt_.theta > 0.0 && opt_.softening != GravitySoftening::spline)
+    run_pp_float(opt_.softening, t, d.ft, d.float_particles, lists.particles, target.centre,
+                 d.units);
+  else
+    run_pp(opt_.softening, t, lists.particles, float_sl_);
   run_pc(opt_, t, d.ft, lists.cells, target.centre, d.units);
   double full[kLocalSize] = {};
   if (local) std::memcpy(full, local, sizeof full);
