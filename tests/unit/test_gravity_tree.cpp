@@ -551,4 +551,39 @@ TEST(GravityTree, SplineSofteningKernel)
   probe(0.05, pot, acc);
   EXPECT_GT(acc, -1.0 / (0.05 * 0.05));
   EXPECT_LT(acc, 0.0);
+  // at theta > 0 the same kernel in single precision (float rounding: a relative 1e-6)
+  for (double r : {0.0, 0.05, 0.15, 0.3}) {
+    double pot0, acc0;
+    opt.theta = 0.0;
+    probe(r, pot0, acc0);
+    opt.theta = 0.5;
+    probe(r, pot, acc);
+    EXPECT_NEAR(pot, pot0, 1e-6 * std::fabs(pot0)) << r;
+    EXPECT_NEAR(acc, acc0, 1e-6 * std::max(std::fabs(acc0), 1.0)) << r;    // (0 at r = 0)
+  }
+}
+
+// Softening with eps = 0 (allowed: `eps 0`, or `eps radius` with zero radii) is Newtonian:
+// every kernel, at theta 0 and above, gives the unsoftened forces and no NaN from the r = 0
+// self pair.
+TEST(GravityTree, ZeroSofteningIsNewtonian)
+{
+  const Set s = plummer(500, 9);
+  for (double theta : {0.0, 0.6}) {
+    GravityOptions newton;
+    newton.theta = theta;
+    const Field ref = tree_field(newton, s);
+    for (GravitySoftening soft : {GravitySoftening::plummer, GravitySoftening::spline}) {
+      GravityOptions opt = newton;
+      opt.softening = soft;
+      opt.eps = 0.0;
+      const Field f = tree_field(opt, s);
+      for (int i = 0; i < s.size(); i++) {
+        ASSERT_TRUE(std::isfinite(f.pot[i]) && std::isfinite(norm2(f.a(i))))
+            << "theta " << theta << " softening " << int(soft) << " atom " << i;
+      }
+      // the same kernels' arithmetic up to the softening terms: round-off (float above theta 0)
+      EXPECT_LT(rms_error(f, ref), theta > 0.0 ? 1e-6 : 1e-12) << theta << " " << int(soft);
+    }
+  }
 }

@@ -293,11 +293,13 @@ PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const d
       const bool inner = u < 1.0;
       const double p = newtonian ? -ir : (inner ? p_in : p_mid);
       const double f = newtonian ? ir3 : (inner ? f_in : f_mid);
-      const double w = r2 > 0.0 || h > 0.0 ? sm[j] : 0.0;    // unsoftened self pair: nothing
-      sax += dx * (w * f);
-      say += dy * (w * f);
-      saz += dz * (w * f);
-      spot += w * p;
+      // unsoftened self pair: nothing (selected, as f and p are infinite there)
+      const bool counted = r2 > 0.0 || h > 0.0;
+      const double wf = counted ? sm[j] * f : 0.0, wp = counted ? sm[j] * p : 0.0;
+      sax += dx * wf;
+      say += dy * wf;
+      saz += dz * wf;
+      spot += wp;
     }
     ax[i] += sax;
     ay[i] += say;
@@ -492,10 +494,13 @@ void fill_float_targets(const Targets &t, int first, int nt, const double *centr
 // separation then carries an absolute error of ~1e-7 of the distance to the centre, so its
 // force a relative one of ~2e-7 (group size / separation): far below the tree error for all
 // but the closest unsoftened pairs, and 3.5x faster than double on a Zen 2 core. theta = 0
-// (exact summation) keeps the double kernels.
+// (exact summation) keeps the double kernels. The self pair of a softened particle is counted
+// as in those (and removed by evaluate_group).
 constexpr int kPpChunk = 128;
 
-template <bool Plummer>
+enum class FloatSoftening { none, plummer, spline };
+
+template <FloatSoftening Soft>
 PKDDEM_INLINE void pp_float_body(int nt, const FloatTargets &t, double *__restrict ax,
                                  double *__restrict ay, double *__restrict az,
                                  double *__restrict pot, int ns, const float *__restrict sx,
@@ -513,17 +518,44 @@ PKDDEM_INLINE void pp_float_body(int nt, const FloatTargets &t, double *__restri
       for (int j = first; j < end; j++) {
         const float dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
         float r2 = dx * dx + dy * dy + dz * dz;
-        if constexpr (Plummer) {
+        if constexpr (Soft == FloatSoftening::spline) {
+          // pp_spline's kernel in float
           const float h = 0.5f * (E + se[j]);
-          r2 += h * h;
+          const float ir = 1.0f / std::sqrt(std::max(r2, std::numeric_limits<float>::min()));
+          const float r = r2 * ir;
+          const float ih = 1.0f / std::max(h, std::numeric_limits<float>::min());
+          const float u = r * ih, u2 = u * u, u3 = u2 * u;
+          const float ih3 = ih * ih * ih, ir3 = ir * ir * ir;
+          const float p_in = ih * (2.0f / 3.0f * u2 - 0.3f * u2 * u2 + 0.1f * u2 * u3 - 1.4f);
+          const float f_in = ih3 * (4.0f / 3.0f - 1.2f * u2 + 0.5f * u3);
+          const float p_mid =
+              ih * (4.0f / 3.0f * u2 - u3 + 0.3f * u2 * u2 - u2 * u3 / 30.0f - 1.6f) + ir / 15.0f;
+          const float f_mid = ir3 * (-1.0f / 15.0f + 8.0f / 3.0f * u3 - 3.0f * u2 * u2 +
+                                     1.2f * u2 * u3 - u3 * u3 / 6.0f);
+          const bool newtonian = r2 >= 4.0f * h * h;
+          const bool inner = u < 1.0f;
+          const float p = newtonian ? -ir : (inner ? p_in : p_mid);
+          const float f = newtonian ? ir3 : (inner ? f_in : f_mid);
+          // unsoftened self pair: nothing (selected, as f and p are infinite there)
+          const bool counted = r2 > 0.0f || h > 0.0f;
+          const float wf = counted ? sm[j] * f : 0.0f, wp = counted ? sm[j] * p : 0.0f;
+          sax += dx * wf;
+          say += dy * wf;
+          saz += dz * wf;
+          spot += wp;
+        } else {
+          if constexpr (Soft == FloatSoftening::plummer) {
+            const float h = 0.5f * (E + se[j]);
+            r2 += h * h;
+          }
+          const float ir = 1.0f / std::sqrt(std::max(r2, std::numeric_limits<float>::min()));
+          const float w = r2 > 0.0f ? sm[j] : 0.0f;    // self pair: nothing
+          const float mir = w * ir, mir3 = mir * ir * ir;
+          sax += dx * mir3;
+          say += dy * mir3;
+          saz += dz * mir3;
+          spot -= mir;
         }
-        const float ir = 1.0f / std::sqrt(std::max(r2, std::numeric_limits<float>::min()));
-        const float w = r2 > 0.0f ? sm[j] : 0.0f;    // self pair: nothing
-        const float mir = w * ir, mir3 = mir * ir * ir;
-        sax += dx * mir3;
-        say += dy * mir3;
-        saz += dz * mir3;
-        spot -= mir;
       }
       dax += sax;
       day += say;
@@ -546,7 +578,8 @@ PKDDEM_KERNEL void pp_float_newton(int nt, const FloatTargets &t, double *ax, do
                                    const float *sy, const float *sz, const float *sm,
                                    const float *se, double acc_unit, double pot_unit)
 {
-  pp_float_body<false>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit, pot_unit);
+  pp_float_body<FloatSoftening::none>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit,
+                                      pot_unit);
 }
 
 PKDDEM_KERNEL void pp_float_plummer(int nt, const FloatTargets &t, double *ax, double *ay,
@@ -554,7 +587,17 @@ PKDDEM_KERNEL void pp_float_plummer(int nt, const FloatTargets &t, double *ax, d
                                     const float *sy, const float *sz, const float *sm,
                                     const float *se, double acc_unit, double pot_unit)
 {
-  pp_float_body<true>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit, pot_unit);
+  pp_float_body<FloatSoftening::plummer>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se,
+                                         acc_unit, pot_unit);
+}
+
+PKDDEM_KERNEL void pp_float_spline(int nt, const FloatTargets &t, double *ax, double *ay,
+                                   double *az, double *pot, int ns, const float *sx,
+                                   const float *sy, const float *sz, const float *sm,
+                                   const float *se, double acc_unit, double pot_unit)
+{
+  pp_float_body<FloatSoftening::spline>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se,
+                                        acc_unit, pot_unit);
 }
 
 #ifdef PKDDEM_PP_AVX2
@@ -605,7 +648,8 @@ __attribute__((target("avx2,fma"))) void pp_float_avx2(
         __m256 y = _mm256_rsqrt_ps(r2_safe);
         y = _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2_safe), _mm256_mul_ps(y, y),
                                               three_halves));
-        const __m256 w = _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_loadu_ps(sm + j));
+        const __m256 w =
+            _mm256_and_ps(_mm256_cmp_ps(r2, zero, _CMP_GT_OQ), _mm256_loadu_ps(sm + j));
         const __m256 mir = _mm256_mul_ps(w, y);
         const __m256 mir3 = _mm256_mul_ps(mir, _mm256_mul_ps(y, y));
         sax = _mm256_fmadd_ps(dx, mir3, sax);
@@ -692,6 +736,7 @@ void run_pp_float(GravitySoftening softening, Targets &t, FloatTargets &ft,
 #ifdef PKDDEM_PP_AVX2
   if (avx2_is_widest()) kernel = plummer ? pp_float_avx2<true> : pp_float_avx2<false>;
 #endif
+  if (softening == GravitySoftening::spline) kernel = pp_float_spline;
   for (int first = 0; first < t.n; first += kMaxTargets) {
     const int nt = std::min(kMaxTargets, t.n - first);
     fill_float_targets(t, first, nt, centre, u, ft);
@@ -1264,7 +1309,7 @@ void GravityTree::evaluate_group(const Node &nd, const WalkTarget &target,
   lists.cells.clear();
   lists.far.clear();
   walk(target, list, d);
-  if (opt_.theta > 0.0 && opt_.softening != GravitySoftening::spline)
+  if (opt_.theta > 0.0)
     run_pp_float(opt_.softening, t, d.ft, d.float_particles, lists.particles, target.centre,
                  d.units);
   else
