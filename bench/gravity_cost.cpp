@@ -72,8 +72,8 @@ int main(int argc, char **argv)
     for (int k = 0; k < 3; k++) exact[3 * t + k] = a[k];
   }
 
-  std::printf("Plummer sphere, N = %d, bucket 16, %d rep(s) per point, exact reference on %d targets\n",
-              n, reps, ntarget);
+  std::printf("Plummer sphere, N = %d, bucket %d, %d rep(s) per point, exact reference on %d "
+              "targets\n", n, GravityOptions{}.bucket, reps, ntarget);
   std::printf("%5s %5s %10s %8s %8s %8s %8s %10s %10s\n", "theta", "order", "s/eval", "us/part",
               "build_s", "pp/part", "pc/part", "rms_err", "p99_err");
   std::vector<double> acc(3 * n), pot(n);

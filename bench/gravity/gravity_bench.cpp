@@ -4,10 +4,12 @@
 //   pkddem_gravity_bench IN OUTDIR REPS THETA:ORDER[:BUCKET] [THETA:ORDER[:BUCKET] ...]
 //
 // IN: int64 n, then 3n doubles (x0 y0 z0 x1 ...), then n doubles (masses). For each
-// THETA:ORDER (bucket BUCKET, default 16; G = 1, no softening, open boundaries) it runs REPS evaluations
-// (build + evaluate), prints one line "theta order best_seconds build_seconds pp pc best_cpu_seconds far"
-// (pp, pc: interactions per particle, far: those of pc through local expansions; wall-clock and thread CPU time, each the best of REPS) and writes the accelerations of the last one to
-// OUTDIR/acc_THETA_ORDER.bin as 3n doubles.
+// THETA:ORDER (bucket BUCKET, default 16; G = 1, no softening, open boundaries) it runs REPS
+// evaluations (build + evaluate), prints one line
+//   theta order best_seconds build_seconds pp pc best_cpu_seconds far bucket
+// (pp, pc: interactions per particle, far: those of pc through local expansions; wall-clock
+// and thread CPU time, each the best of REPS) and writes the accelerations of the last one to
+// OUTDIR/acc_THETA_ORDER_BUCKET.bin as 3n doubles.
 #include "core/gravity_tree.h"
 
 #include <algorithm>
@@ -89,11 +91,11 @@ int main(int argc, char **argv)
         build = stats.build_seconds;
       }
     }
-    std::printf("%g %d %.6f %.6f %.2f %.2f %.6f %.2f\n", theta, order, best, build, stats.pp / n,
-                stats.pc / n, best_cpu, stats.far / n);
+    std::printf("%g %d %.6f %.6f %.2f %.2f %.6f %.2f %d\n", theta, order, best, build,
+                stats.pp / n, stats.pc / n, best_cpu, stats.far / n, bucket);
     std::fflush(stdout);
     char name[64];
-    std::snprintf(name, sizeof name, "/acc_%g_%d.bin", theta, order);
+    std::snprintf(name, sizeof name, "/acc_%g_%d_%d.bin", theta, order, bucket);
     std::FILE *out = std::fopen((outdir + name).c_str(), "wb");
     if (!out) {
       std::fprintf(stderr, "cannot write %s%s\n", outdir.c_str(), name);

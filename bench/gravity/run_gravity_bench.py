@@ -45,8 +45,11 @@ TARGETS_RMS_REBOUND = 1e-3    # issue targets: at rms 1e-3, >= 20x REBOUND's spe
 TARGETS_RMS_FMM = 5e-5        # at rms 5e-5, >= 4x fmm3dpy's speed
 TARGET_US = 2.0               # and < 2 us per particle at rms 1e-3
 
-OUR_GRID = [(0.3, 4), (0.5, 4), (0.7, 4), (0.8, 4), (0.9, 4), (1.0, 4), (1.1, 4),
-            (0.5, 3), (0.7, 3), (0.8, 3), (0.9, 3), (0.5, 2), (0.7, 2)]
+# (theta, order, bucket): the default bucket 16 is the cheaper one at small theta; 32 at large
+# theta (5-9% at rms 1e-3), where the particle terms are cheap against the cell terms
+OUR_GRID = [(0.3, 4, 16), (0.5, 4, 16), (0.7, 4, 16), (0.8, 4, 16), (0.9, 4, 16), (1.0, 4, 16),
+            (1.1, 4, 16), (0.5, 3, 16), (0.7, 3, 16), (0.8, 3, 16), (0.9, 3, 16), (0.5, 2, 16),
+            (0.7, 2, 16), (0.9, 4, 32), (1.0, 4, 32), (1.1, 4, 32), (1.2, 4, 32)]
 REBOUND_THETA = [0.25, 0.35, 0.5, 0.7]
 PYTREEGRAV = [(0.5, True), (0.7, True), (1.0, True), (0.7, False)]
 FMM_EPS = [1e-2, 1e-3, 3e-4, 1e-4, 1e-6]
@@ -87,15 +90,15 @@ def errors(a, exact, idx):
 
 
 def run_ours(exe, path, n, reps, workdir):
-    args = [exe, path, workdir, str(reps)] + [f"{t}:{o}" for t, o in OUR_GRID]
+    args = [exe, path, workdir, str(reps)] + [f"{t}:{o}:{b}" for t, o, b in OUR_GRID]
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     rows = []
     for line in out.split("\n"):
         if not line.strip():
             continue
-        th, order, wall, build, pp, pc, cpu, far = line.split()
-        acc = np.fromfile(os.path.join(workdir, f"acc_{th}_{order}.bin")).reshape(-1, 3)
-        rows.append(dict(code="pkddem tree", params=f"theta {th}, order {order}",
+        th, order, wall, build, pp, pc, cpu, far, bucket = line.split()
+        acc = np.fromfile(os.path.join(workdir, f"acc_{th}_{order}_{bucket}.bin")).reshape(-1, 3)
+        rows.append(dict(code="pkddem tree", params=f"theta {th}, order {order}, bucket {bucket}",
                          time=float(wall), cpu=float(cpu), acc=acc,
                          note=f"build {float(build):.3f} s, {float(pp):.0f} pp + {float(pc):.0f} pc "
                               f"({float(far):.0f} of them far)"))
