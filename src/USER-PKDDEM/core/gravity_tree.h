@@ -24,9 +24,12 @@
 // The expansion adds at most ~2 (theta / 3)^4 of a far cell's force (far less in practice),
 // falling with theta like the multipoles' error. Not with Plummer softening (its accepted cells
 // keep a softened monopole).
-// Precision: particle-particle terms are double (1/sqrt from a float seed and a Newton step,
-// relative error ~1e-14); cell-particle terms are evaluated in single precision in scaled
-// units, adding ~1e-7 rms relative force error, far below the multipole truncation error.
+// Precision: at theta > 0 particle-particle and cell-particle terms are evaluated in single
+// precision (as pkdgrav3 does), in scaled units as offsets from the group's centre, with
+// double sums: ~1e-7 relative per term (2e-7 group size / separation for a particle pair), far
+// below the multipole truncation error (the tables' errors did not change). theta = 0 (exact
+// summation) evaluates its particle terms in double (1/sqrt from a float seed and a Newton
+// step, relative error ~1e-14).
 //
 // Softening: per pair eps_ij = (eps_i + eps_j) / 2, pkdgrav's choice (its "twoh = h_i + h_j").
 //   spline:  Hernquist & Katz 1989 / Monaghan kernel, exactly Newtonian for r >= 2 eps_ij.
