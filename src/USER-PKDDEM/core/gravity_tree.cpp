@@ -76,46 +76,39 @@ struct Sources {
   int size() const { return static_cast<int>(x.size()); }
 };
 
-struct Cells {
+// Cells of an interaction list: centres of mass and each one's coefficients (the float field
+// of the cell kernel, or the folded moments of local_expansion.h).
+template <class Coefficient>
+struct CellList {
   std::vector<double> x, y, z;
-  std::vector<const float *> field;
+  std::vector<const Coefficient *> coefficients;
   void clear()
   {
     x.clear();
     y.clear();
     z.clear();
-    field.clear();
+    coefficients.clear();
   }
-  void add(double cx, double cy, double cz, const float *f)
+  void add(double cx, double cy, double cz, const Coefficient *c)
   {
     x.push_back(cx);
     y.push_back(cy);
     z.push_back(cz);
-    field.push_back(f);
+    coefficients.push_back(c);
   }
   int size() const { return static_cast<int>(x.size()); }
 };
+using Cells = CellList<float>;       // evaluated at each target
+using FarCells = CellList<double>;   // through one local expansion for the targets
 
-// Cells far enough from a group to act through one local expansion (local_expansion.h).
-struct FarCells {
-  std::vector<double> x, y, z;
-  std::vector<const double *> moments;    // local_moments of the raw moments
-  void clear()
-  {
-    x.clear();
-    y.clear();
-    z.clear();
-    moments.clear();
-  }
-  void add(double cx, double cy, double cz, const double *m)
-  {
-    x.push_back(cx);
-    y.push_back(cy);
-    z.push_back(cz);
-    moments.push_back(m);
-  }
-  int size() const { return static_cast<int>(x.size()); }
-};
+// full[0..kLocalSize) += the local expansion about centre of the far cells
+void add_far_expansions(const FarCells &far, int order, const double *centre, double *full)
+{
+  double independent[kLocalTerms] = {};
+  local_add_cells(far.size(), far.x.data(), far.y.data(), far.z.data(), far.coefficients.data(),
+                  order, centre, independent);
+  local_expand(independent, full);
+}
 
 // The kernels take one target at a time and vectorise over the interaction list, summing in
 // vector lanes ("omp simd reduction", honoured through -fopenmp-simd without OpenMP).
@@ -195,73 +188,36 @@ PKDDEM_KERNEL void pp_plummer(int nt, const double *tx, const double *ty, const 
 }
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+// The single-precision particle kernel has a hand-written AVX2 + FMA path (pp_float_avx2).
 #define PKDDEM_PP_AVX2 1
-// pp_newton and pp_plummer written out for AVX2 + FMA: the compiler vectorises rsqrt_refined
-// with a float square root and divide; rsqrtps (12 bits) refined by two Newton steps in double
-// (relative error ~1e-13) is 27% faster per interaction on a Zen 2 core. Used where AVX2 is the
-// widest vector set (with AVX-512 the compiler's x86-64-v4 clone is faster).
-__attribute__((target("avx2,fma"))) inline double sum_lanes(__m256d v)
-{
-  const __m128d half = _mm_add_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
-  return _mm_cvtsd_f64(_mm_add_sd(half, _mm_unpackhi_pd(half, half)));
-}
-
-template <bool Plummer>
-__attribute__((target("avx2,fma"))) void pp_avx2(
-    int nt, const double *tx, const double *ty, const double *tz, const double *te, double *ax,
-    double *ay, double *az, double *pot, int ns, const double *__restrict sx,
-    const double *__restrict sy, const double *__restrict sz, const double *__restrict sm,
-    const double *__restrict se, double scale2, double scale)
-{
-  const __m256d vscale2 = _mm256_set1_pd(scale2), vscale = _mm256_set1_pd(scale),
-                half = _mm256_set1_pd(0.5), three_halves = _mm256_set1_pd(1.5),
-                zero = _mm256_setzero_pd();
-  const __m128 smallest = _mm_set1_ps(std::numeric_limits<float>::min());
-  const int vector_end = ns / 4 * 4;
-  for (int i = 0; i < nt; i++) {
-    const __m256d X = _mm256_set1_pd(tx[i]), Y = _mm256_set1_pd(ty[i]), Z = _mm256_set1_pd(tz[i]);
-    const __m256d E = _mm256_set1_pd(Plummer ? te[i] : 0.0);
-    __m256d sax = zero, say = zero, saz = zero, spot = zero;
-    for (int j = 0; j < vector_end; j += 4) {
-      const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(sx + j), X);
-      const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(sy + j), Y);
-      const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(sz + j), Z);
-      __m256d r2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
-      if (Plummer) {
-        const __m256d h = _mm256_mul_pd(half, _mm256_add_pd(E, _mm256_loadu_pd(se + j)));
-        r2 = _mm256_fmadd_pd(h, h, r2);
-      }
-      const __m128 scaled = _mm256_cvtpd_ps(_mm256_mul_pd(r2, vscale2));
-      const __m128 seed = _mm_rsqrt_ps(_mm_max_ps(scaled, smallest));
-      const __m256d half_r2 = _mm256_mul_pd(half, r2);
-      __m256d y = _mm256_mul_pd(_mm256_cvtps_pd(seed), vscale);
-      y = _mm256_mul_pd(y, _mm256_fnmadd_pd(half_r2, _mm256_mul_pd(y, y), three_halves));
-      y = _mm256_mul_pd(y, _mm256_fnmadd_pd(half_r2, _mm256_mul_pd(y, y), three_halves));
-      // self pair (r2 = 0): nothing
-      const __m256d w = _mm256_and_pd(_mm256_cmp_pd(r2, zero, _CMP_GT_OQ), _mm256_loadu_pd(sm + j));
-      const __m256d mir = _mm256_mul_pd(w, y);
-      const __m256d mir3 = _mm256_mul_pd(mir, _mm256_mul_pd(y, y));
-      sax = _mm256_fmadd_pd(dx, mir3, sax);
-      say = _mm256_fmadd_pd(dy, mir3, say);
-      saz = _mm256_fmadd_pd(dz, mir3, saz);
-      spot = _mm256_sub_pd(spot, mir);
-    }
-    ax[i] += sum_lanes(sax);
-    ay[i] += sum_lanes(say);
-    az[i] += sum_lanes(saz);
-    pot[i] += sum_lanes(spot);
-  }
-  // the last ns % 4 sources
-  if (vector_end < ns) {
-    const int rest = ns - vector_end;
-    (Plummer ? pp_plummer : pp_newton)(nt, tx, ty, tz, te, ax, ay, az, pot, rest, sx + vector_end,
-                                       sy + vector_end, sz + vector_end, sm + vector_end,
-                                       se + vector_end, scale2, scale);
-  }
-}
 #endif
 
 // Hernquist & Katz 1989 (Monaghan) spline with h = eps_ij, u = r / h: Newtonian for u >= 2.
+// For a pair at r^2 = r2 (ir = 1/r, ih = 1/h): the potential p and force factor f (a = f d) of
+// a unit mass, and whether the pair counts (not an unsoftened self pair, whose f and p are
+// infinite: selected away, not multiplied by 0). In double and in float (pp_float_body).
+template <class Real>
+PKDDEM_INLINE bool spline_terms(Real r2, Real ir, Real h, Real ih, Real &p, Real &f)
+{
+  const Real r = r2 * ir;
+  const Real u = r * ih, u2 = u * u, u3 = u2 * u;
+  const Real ih3 = ih * ih * ih, ir3 = ir * ir * ir;
+  // 0 <= u < 1
+  const Real p_in = ih * (Real(2.0 / 3.0) * u2 - Real(0.3) * u2 * u2 + Real(0.1) * u2 * u3 -
+                          Real(1.4));
+  const Real f_in = ih3 * (Real(4.0 / 3.0) - Real(1.2) * u2 + Real(0.5) * u3);
+  // 1 <= u < 2
+  const Real p_mid = ih * (Real(4.0 / 3.0) * u2 - u3 + Real(0.3) * u2 * u2 -
+                           u2 * u3 / Real(30.0) - Real(1.6)) + ir / Real(15.0);
+  const Real f_mid = ir3 * (Real(-1.0 / 15.0) + Real(8.0 / 3.0) * u3 - Real(3.0) * u2 * u2 +
+                            Real(1.2) * u2 * u3 - u3 * u3 / Real(6.0));
+  const bool newtonian = r2 >= Real(4.0) * h * h;
+  const bool inner = u < Real(1.0);
+  p = newtonian ? -ir : (inner ? p_in : p_mid);
+  f = newtonian ? ir3 : (inner ? f_in : f_mid);
+  return r2 > Real(0.0) || h > Real(0.0);
+}
+
 PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const double *tz,
                              const double *te, double *ax, double *ay, double *az, double *pot,
                              int ns, const double *__restrict sx, const double *__restrict sy,
@@ -277,24 +233,8 @@ PKDDEM_KERNEL void pp_spline(int nt, const double *tx, const double *ty, const d
       const double h = 0.5 * (E + se[j]);
       const double r2 = dx * dx + dy * dy + dz * dz;
       const double ir = 1.0 / std::sqrt(r2 + kTiny);
-      const double r = r2 * ir;
-      const double ih = 1.0 / (h + kTiny);
-      const double u = r * ih, u2 = u * u, u3 = u2 * u;
-      const double ih3 = ih * ih * ih, ir3 = ir * ir * ir;
-      // 0 <= u < 1
-      const double p_in = ih * (2.0 / 3.0 * u2 - 0.3 * u2 * u2 + 0.1 * u2 * u3 - 1.4);
-      const double f_in = ih3 * (4.0 / 3.0 - 1.2 * u2 + 0.5 * u3);
-      // 1 <= u < 2
-      const double p_mid =
-          ih * (4.0 / 3.0 * u2 - u3 + 0.3 * u2 * u2 - u2 * u3 / 30.0 - 1.6) + ir / 15.0;
-      const double f_mid =
-          ir3 * (-1.0 / 15.0 + 8.0 / 3.0 * u3 - 3.0 * u2 * u2 + 1.2 * u2 * u3 - u3 * u3 / 6.0);
-      const bool newtonian = r2 >= 4.0 * h * h;
-      const bool inner = u < 1.0;
-      const double p = newtonian ? -ir : (inner ? p_in : p_mid);
-      const double f = newtonian ? ir3 : (inner ? f_in : f_mid);
-      // unsoftened self pair: nothing (selected, as f and p are infinite there)
-      const bool counted = r2 > 0.0 || h > 0.0;
+      double p, f;
+      const bool counted = spline_terms(r2, ir, h, 1.0 / (h + kTiny), p, f);
       const double wf = counted ? sm[j] * f : 0.0, wp = counted ? sm[j] * p : 0.0;
       sax += dx * wf;
       say += dy * wf;
@@ -519,25 +459,11 @@ PKDDEM_INLINE void pp_float_body(int nt, const FloatTargets &t, double *__restri
         const float dx = sx[j] - X, dy = sy[j] - Y, dz = sz[j] - Z;
         float r2 = dx * dx + dy * dy + dz * dz;
         if constexpr (Soft == FloatSoftening::spline) {
-          // pp_spline's kernel in float
           const float h = 0.5f * (E + se[j]);
           const float ir = 1.0f / std::sqrt(std::max(r2, std::numeric_limits<float>::min()));
-          const float r = r2 * ir;
+          float p, f;
           const float ih = 1.0f / std::max(h, std::numeric_limits<float>::min());
-          const float u = r * ih, u2 = u * u, u3 = u2 * u;
-          const float ih3 = ih * ih * ih, ir3 = ir * ir * ir;
-          const float p_in = ih * (2.0f / 3.0f * u2 - 0.3f * u2 * u2 + 0.1f * u2 * u3 - 1.4f);
-          const float f_in = ih3 * (4.0f / 3.0f - 1.2f * u2 + 0.5f * u3);
-          const float p_mid =
-              ih * (4.0f / 3.0f * u2 - u3 + 0.3f * u2 * u2 - u2 * u3 / 30.0f - 1.6f) + ir / 15.0f;
-          const float f_mid = ir3 * (-1.0f / 15.0f + 8.0f / 3.0f * u3 - 3.0f * u2 * u2 +
-                                     1.2f * u2 * u3 - u3 * u3 / 6.0f);
-          const bool newtonian = r2 >= 4.0f * h * h;
-          const bool inner = u < 1.0f;
-          const float p = newtonian ? -ir : (inner ? p_in : p_mid);
-          const float f = newtonian ? ir3 : (inner ? f_in : f_mid);
-          // unsoftened self pair: nothing (selected, as f and p are infinite there)
-          const bool counted = r2 > 0.0f || h > 0.0f;
+          const bool counted = spline_terms(r2, ir, h, ih, p, f);
           const float wf = counted ? sm[j] * f : 0.0f, wp = counted ? sm[j] * p : 0.0f;
           sax += dx * wf;
           say += dy * wf;
@@ -573,32 +499,18 @@ using PpFloatKernel = void (*)(int, const FloatTargets &, double *, double *, do
                                int, const float *, const float *, const float *, const float *,
                                const float *, double, double);
 
-PKDDEM_KERNEL void pp_float_newton(int nt, const FloatTargets &t, double *ax, double *ay,
-                                   double *az, double *pot, int ns, const float *sx,
-                                   const float *sy, const float *sz, const float *sm,
-                                   const float *se, double acc_unit, double pot_unit)
-{
-  pp_float_body<FloatSoftening::none>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit,
-                                      pot_unit);
-}
-
-PKDDEM_KERNEL void pp_float_plummer(int nt, const FloatTargets &t, double *ax, double *ay,
-                                    double *az, double *pot, int ns, const float *sx,
-                                    const float *sy, const float *sz, const float *sm,
-                                    const float *se, double acc_unit, double pot_unit)
-{
-  pp_float_body<FloatSoftening::plummer>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se,
-                                         acc_unit, pot_unit);
-}
-
-PKDDEM_KERNEL void pp_float_spline(int nt, const FloatTargets &t, double *ax, double *ay,
-                                   double *az, double *pot, int ns, const float *sx,
-                                   const float *sy, const float *sz, const float *sm,
-                                   const float *se, double acc_unit, double pot_unit)
-{
-  pp_float_body<FloatSoftening::spline>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se,
-                                        acc_unit, pot_unit);
-}
+#define PKDDEM_PP_FLOAT(NAME, SOFT)                                                          \
+  PKDDEM_KERNEL void NAME(int nt, const FloatTargets &t, double *ax, double *ay, double *az,  \
+                          double *pot, int ns, const float *sx, const float *sy,              \
+                          const float *sz, const float *sm, const float *se, double acc_unit, \
+                          double pot_unit)                                                    \
+  {                                                                                           \
+    pp_float_body<SOFT>(nt, t, ax, ay, az, pot, ns, sx, sy, sz, sm, se, acc_unit, pot_unit);  \
+  }
+PKDDEM_PP_FLOAT(pp_float_newton, FloatSoftening::none)
+PKDDEM_PP_FLOAT(pp_float_plummer, FloatSoftening::plummer)
+PKDDEM_PP_FLOAT(pp_float_spline, FloatSoftening::spline)
+#undef PKDDEM_PP_FLOAT
 
 #ifdef PKDDEM_PP_AVX2
 bool avx2_is_widest()
@@ -676,10 +588,6 @@ void run_pp(GravitySoftening softening, Targets &t, const Sources &s, double sl)
   auto *kernel = softening == GravitySoftening::none
       ? pp_newton
       : (softening == GravitySoftening::plummer ? pp_plummer : pp_spline);
-#ifdef PKDDEM_PP_AVX2
-  if (avx2_is_widest() && softening == GravitySoftening::none) kernel = pp_avx2<false>;
-  if (avx2_is_widest() && softening == GravitySoftening::plummer) kernel = pp_avx2<true>;
-#endif
   kernel(t.n, t.x.data(), t.y.data(), t.z.data(), t.eps.data(), t.ax.data(), t.ay.data(),
          t.az.data(), t.pot.data(), s.size(), s.x.data(), s.y.data(), s.z.data(), s.m.data(),
          s.eps.data(), sl * sl, sl);
@@ -696,8 +604,8 @@ void run_pc(const GravityOptions &opt, Targets &t, FloatTargets &ft, const Cells
     const int nt = std::min(kMaxTargets, t.padded - first);
     fill_float_targets(t, first, nt, centre, u, ft);
     kernel(nt, ft, t.ax.data() + first, t.ay.data() + first, t.az.data() + first,
-           t.pot.data() + first, c.size(), c.x.data(), c.y.data(), c.z.data(), c.field.data(),
-           centre, u.sl, u.acc(), u.pot());
+           t.pot.data() + first, c.size(), c.x.data(), c.y.data(), c.z.data(),
+           c.coefficients.data(), centre, u.sl, u.acc(), u.pot());
   }
 }
 
@@ -1277,11 +1185,7 @@ void GravityTree::descend(int index, const double *parent_local, const double *p
   std::vector<Check> &kept = d.kept[depth];
   sift(target, list, kept, d);
   if (d.lists.far.size() > 0) {
-    double independent[kLocalTerms] = {};
-    local_add_cells(d.lists.far.size(), d.lists.far.x.data(), d.lists.far.y.data(),
-                    d.lists.far.z.data(), d.lists.far.moments.data(), opt_.order, target.centre,
-                    independent);
-    local_expand(independent, local);
+    add_far_expansions(d.lists.far, opt_.order, target.centre, local);
     has_local = true;
     d.pc += double(nd.count) * d.lists.far.size();
     d.far += double(nd.count) * d.lists.far.size();
@@ -1318,10 +1222,7 @@ void GravityTree::evaluate_group(const Node &nd, const WalkTarget &target,
   double full[kLocalSize] = {};
   if (local) std::memcpy(full, local, sizeof full);
   if (lists.far.size() > 0) {
-    double independent[kLocalTerms] = {};
-    local_add_cells(lists.far.size(), lists.far.x.data(), lists.far.y.data(), lists.far.z.data(),
-                    lists.far.moments.data(), opt_.order, target.centre, independent);
-    local_expand(independent, full);
+    add_far_expansions(lists.far, opt_.order, target.centre, full);
   }
   if (local || lists.far.size() > 0)
     local_evaluate(full, target.centre, t.n, t.x.data(), t.y.data(), t.z.data(), t.ax.data(),
