@@ -699,6 +699,13 @@ PKDDEM_INLINE bool opens_far(const CellNode &cell, const double *cm, const doubl
 // ~10% less than 64 and ~20% less than 32 (and than a walk per bucket).
 constexpr int kGroup = 128;
 
+// A walk group: the largest cells of at most kGroup particles, or a larger leaf.
+template <class TreeNode>
+bool is_walk_group(const TreeNode &nd)
+{
+  return nd.left < 0 || nd.count <= kGroup;
+}
+
 // An accepted cell acts through a local expansion when its centre of mass is more than
 // kFarRatio / theta half-diagonals of the target cell's box from the box's centre: the
 // expansion's relative error in that cell's force, at most ~2 (half-diagonal / distance)^4,
@@ -754,7 +761,7 @@ struct GravityTree::Lists {
   Sources particles;
   Cells cells;
   FarCells far;
-  std::vector<int> stack;
+  std::vector<Check> work;    // the checklist entries sift and walk have still to judge
   // an accepted cell with centre of mass (cx, cy, cz): far, or evaluated at each target
   void add_cell(const WalkTarget &target, double cx, double cy, double cz, const float *field,
                 const double *folded)
@@ -924,7 +931,7 @@ void GravityTree::build(int n, const double *x, const double *m, const double *e
       const int i = stack.back();
       stack.pop_back();
       const Node &nd = nodes_[i];
-      if (nd.left < 0 || nd.count <= kGroup) {
+      if (is_walk_group(nd)) {
         groups_.push_back(i);
       } else {
         stack.push_back(nd.right);
@@ -1069,7 +1076,8 @@ void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
 {
   const bool softened = opt_.softening != GravitySoftening::none;
   const int small = small_cell_limit(opt_.order);
-  std::vector<Check> work(list.rbegin(), list.rend());
+  std::vector<Check> &work = d.lists.work;
+  work.assign(list.rbegin(), list.rend());
   kept.clear();
   d.lists.far.clear();
   while (!work.empty()) {
@@ -1113,7 +1121,8 @@ void GravityTree::walk(const WalkTarget &target, const std::vector<Check> &list,
   const int small = small_cell_limit(opt_.order);
   Lists &lists = d.lists;
   const Sources &p = d.in.particles;
-  std::vector<Check> work(list.rbegin(), list.rend());
+  std::vector<Check> &work = lists.work;
+  work.assign(list.rbegin(), list.rend());
   while (!work.empty()) {
     const Check e = work.back();
     work.pop_back();
@@ -1177,7 +1186,7 @@ void GravityTree::descend(int index, const double *parent_local, const double *p
     local_shift(parent_local, shift, local);
     has_local = true;
   }
-  if (nd.left < 0 || nd.count <= kGroup) {
+  if (is_walk_group(nd)) {
     evaluate_group(nd, target, list, has_local ? local : nullptr, d);
     return;
   }
