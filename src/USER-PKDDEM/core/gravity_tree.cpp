@@ -1071,11 +1071,56 @@ GravityTree::WalkTarget GravityTree::walk_target(const Node &nd, const Descent &
   return target;
 }
 
-void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
-                       std::vector<Check> &kept, Descent &d) const
+// A checklist entry judged for a target: the verdict, the node's centre of mass (image shift
+// included), B_max, coefficients and children (when it is to be opened).
+struct GravityTree::Judged {
+  Verdict verdict;
+  double cm[3];
+  double bmax;
+  const float *field;
+  const double *folded;
+  Check children[2];
+};
+
+PKDDEM_INLINE GravityTree::Judged GravityTree::judge_entry(const Check &e,
+                                                           const WalkTarget &target,
+                                                           const Descent &d) const
 {
   const bool softened = opt_.softening != GravitySoftening::none;
   const int small = small_cell_limit(opt_.order);
+  Judged j;
+  if (e.shift >= 0) {
+    const Node &nd = nodes_[e.node];
+    const Vec3 &S = d.shifts[e.shift];
+    j.cm[0] = nd.cm[0] + S.x;
+    j.cm[1] = nd.cm[1] + S.y;
+    j.cm[2] = nd.cm[2] + S.z;
+    j.bmax = nd.bmax;
+    j.verdict = judge(nd, j.cm, target.lo, target.hi, target.eps_max, softened, small,
+                      nd.left < 0, false);
+    j.field = &field_f_[size_t(e.node) * kMultipoleSize];
+    j.folded = &local_moments_[size_t(e.node) * kLocalTerms];
+    j.children[0] = {nd.left, e.shift};
+    j.children[1] = {nd.right, e.shift};
+  } else {
+    const Imported::Node &nd = d.in.nodes[e.node];
+    const bool bare = nd.child < 0 && nd.first < 0;
+    for (int k = 0; k < 3; k++) j.cm[k] = nd.cm[k];
+    j.bmax = nd.bmax;
+    j.verdict = judge(nd, nd.cm, target.lo, target.hi, target.eps_max, softened, small,
+                      nd.child < 0, bare);
+    if (j.verdict == Verdict::particles && nd.first < 0) j.verdict = Verdict::cell;    // a bad link
+    j.field = &d.in.field_f[size_t(e.node) * kMultipoleSize];
+    j.folded = &d.in.local_moments[size_t(e.node) * kLocalTerms];
+    j.children[0] = {nd.child, -1};
+    j.children[1] = {nd.child + 1, -1};
+  }
+  return j;
+}
+
+void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
+                       std::vector<Check> &kept, Descent &d) const
+{
   std::vector<Check> &work = d.lists.work;
   work.assign(list.rbegin(), list.rend());
   kept.clear();
@@ -1083,91 +1128,49 @@ void GravityTree::sift(const WalkTarget &target, const std::vector<Check> &list,
   while (!work.empty()) {
     const Check e = work.back();
     work.pop_back();
-    if (e.shift >= 0) {
-      const Node &nd = nodes_[e.node];
-      const Vec3 &S = d.shifts[e.shift];
-      const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
-      const Verdict v =
-          judge(nd, cm, target.lo, target.hi, target.eps_max, softened, small, nd.left < 0, false);
-      if (v == Verdict::cell && far_from(target.centre, target.far2, cm)) {
-        d.lists.far.add(cm[0], cm[1], cm[2], &local_moments_[size_t(e.node) * kLocalTerms]);
-      } else if (v == Verdict::open && nd.bmax > target.radius) {    // the larger one opens
-        work.push_back({nd.right, e.shift});
-        work.push_back({nd.left, e.shift});
-      } else {
-        kept.push_back(e);
-      }
+    const Judged j = judge_entry(e, target, d);
+    if (j.verdict == Verdict::cell && far_from(target.centre, target.far2, j.cm)) {
+      d.lists.far.add(j.cm[0], j.cm[1], j.cm[2], j.folded);
+    } else if (j.verdict == Verdict::open && j.bmax > target.radius) {    // the larger one opens
+      work.push_back(j.children[1]);
+      work.push_back(j.children[0]);
     } else {
-      const Imported::Node &nd = d.in.nodes[e.node];
-      const bool bare = nd.child < 0 && nd.first < 0;
-      const Verdict v = judge(nd, nd.cm, target.lo, target.hi, target.eps_max, softened, small,
-                              nd.child < 0, bare);
-      if (v == Verdict::cell && far_from(target.centre, target.far2, nd.cm)) {
-        d.lists.far.add(nd.cm[0], nd.cm[1], nd.cm[2],
-                        &d.in.local_moments[size_t(e.node) * kLocalTerms]);
-      } else if (v == Verdict::open && nd.bmax > target.radius) {
-        work.push_back({nd.child + 1, -1});
-        work.push_back({nd.child, -1});
-      } else {
-        kept.push_back(e);
-      }
+      kept.push_back(e);
     }
   }
 }
 
 void GravityTree::walk(const WalkTarget &target, const std::vector<Check> &list, Descent &d) const
 {
-  const bool softened = opt_.softening != GravitySoftening::none;
-  const int small = small_cell_limit(opt_.order);
   Lists &lists = d.lists;
-  const Sources &p = d.in.particles;
   std::vector<Check> &work = lists.work;
   work.assign(list.rbegin(), list.rend());
   while (!work.empty()) {
     const Check e = work.back();
     work.pop_back();
-    if (e.shift >= 0) {
-      const Node &nd = nodes_[e.node];
-      const Vec3 &S = d.shifts[e.shift];
-      const double cm[3] = {nd.cm[0] + S.x, nd.cm[1] + S.y, nd.cm[2] + S.z};
-      switch (judge(nd, cm, target.lo, target.hi, target.eps_max, softened, small, nd.left < 0,
-                    false)) {
-        case Verdict::cell:
-          lists.add_cell(target, cm[0], cm[1], cm[2], &field_f_[size_t(e.node) * kMultipoleSize],
-                         &local_moments_[size_t(e.node) * kLocalTerms]);
-          break;
-        case Verdict::particles: {
+    const Judged j = judge_entry(e, target, d);
+    switch (j.verdict) {
+      case Verdict::cell:
+        lists.add_cell(target, j.cm[0], j.cm[1], j.cm[2], j.field, j.folded);
+        break;
+      case Verdict::open:
+        work.push_back(j.children[1]);
+        work.push_back(j.children[0]);
+        break;
+      case Verdict::particles:
+        if (e.shift >= 0) {
+          const Node &nd = nodes_[e.node];
+          const Vec3 &S = d.shifts[e.shift];
           const int k = nd.first;
           lists.particles.add_range(nd.count, &x_[k], &y_[k], &z_[k], &m_[k], &eps_[k], S.x, S.y,
                                     S.z);
-          break;
-        }
-        case Verdict::open:
-          work.push_back({nd.right, e.shift});
-          work.push_back({nd.left, e.shift});
-          break;
-      }
-    } else {
-      const Imported::Node &nd = d.in.nodes[e.node];
-      const bool bare = nd.child < 0 && nd.first < 0;
-      Verdict v = judge(nd, nd.cm, target.lo, target.hi, target.eps_max, softened, small,
-                        nd.child < 0, bare);
-      if (v == Verdict::particles && nd.first < 0) v = Verdict::cell;    // a bad link
-      switch (v) {
-        case Verdict::cell:
-          lists.add_cell(target, nd.cm[0], nd.cm[1], nd.cm[2],
-                         &d.in.field_f[size_t(e.node) * kMultipoleSize],
-                         &d.in.local_moments[size_t(e.node) * kLocalTerms]);
-          break;
-        case Verdict::particles:
+        } else {
+          const Imported::Node &nd = d.in.nodes[e.node];
+          const Sources &p = d.in.particles;
           for (int k = nd.first; k < nd.first + nd.count; k++)
             lists.particles.add(p.x[k], p.y[k], p.z[k], p.m[k], p.eps[k]);
-          break;
-        case Verdict::open:
-          work.push_back({nd.child + 1, -1});
-          work.push_back({nd.child, -1});
-          break;
-      }
+        }
+        break;
     }
   }
 }

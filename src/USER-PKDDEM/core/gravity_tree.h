@@ -170,11 +170,13 @@ class GravityTree {
   struct Check;
   struct Descent;
   struct WalkTarget;
+  struct Judged;
 
   void finish_node(int index);
   bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;
   WalkTarget walk_target(const Node &nd, const Descent &d) const;
+  Judged judge_entry(const Check &e, const WalkTarget &target, const Descent &d) const;
   void descend(int index, const double *parent_local, const double *parent_centre,
                const std::vector<Check> &list, size_t depth, Descent &d) const;
   void sift(const WalkTarget &target, const std::vector<Check> &list, std::vector<Check> &kept,
