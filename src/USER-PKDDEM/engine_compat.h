@@ -290,6 +290,7 @@ template <typename... Args>
 #endif    // PKDDEM_LIGGGHTS
 
 // For both engines:
+#include "update.h"
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -311,6 +312,13 @@ inline std::string potential_file_path(const std::string &name)
   if (!fp) return "";
   std::fclose(fp);
   return path;
+}
+
+// the simulation time at step `step`: LAMMPS keeps it as atime at step atimestep (reset when
+// the timestep changes), so walls moving in time keep moving smoothly across a `timestep` change
+inline double simulation_time(const Update *update, bigint step)
+{
+  return update->atime + static_cast<double>(step - update->atimestep) * update->dt;
 }
 
 }    // namespace pkdcompat

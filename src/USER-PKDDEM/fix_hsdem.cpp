@@ -452,7 +452,7 @@ void FixHsdem::drift(double dt)
   for (auto *wall : wall_fixes)
     walls.insert(walls.end(), wall->wall_specs().begin(), wall->wall_specs().end());
   // the drift spans the step that has just begun: from t(n-1) to t(n)
-  const double t_start = update->atime + (update->ntimestep - 1 - update->atimestep) * dt;
+  const double t_start = pkdcompat::simulation_time(update, update->ntimestep - 1);
 
   HsdemDrift engine(options);
   const bool started = engine.begin(dt, std::move(bodies), std::move(tags), std::move(shared),

@@ -411,7 +411,7 @@ int FixSsdemState::maxsize_restart()
 void FixSsdemState::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
-  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  const double time = pkdcompat::simulation_time(update, update->ntimestep);
   const int size = sizeof(double);
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(&time, sizeof(double), 1, fp);

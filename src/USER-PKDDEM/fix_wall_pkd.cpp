@@ -277,7 +277,7 @@ void FixWallPkd::contacts(bool advance)
   const int *mask = atom->mask, *type = atom->type;
   const int nlocal = atom->nlocal, ntypes1 = atom->ntypes + 1;
   const double dt = update->dt;
-  const double time = update->atime + (update->ntimestep - update->atimestep) * dt;
+  const double time = pkdcompat::simulation_time(update, update->ntimestep);
   const double fatal = pair->overlap_error_fraction();
 
   std::fill(totals_local, totals_local + 7, 0.0);
