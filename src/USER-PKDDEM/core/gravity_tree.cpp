@@ -208,11 +208,13 @@ PKDDEM_INLINE bool spline_terms(Real r2, Real ir, Real h, Real ih, Real &p, Real
   const Real p_in = ih * (Real(2.0 / 3.0) * u2 - Real(0.3) * u2 * u2 + Real(0.1) * u2 * u3 -
                           Real(1.4));
   const Real f_in = ih3 * (Real(4.0 / 3.0) - Real(1.2) * u2 + Real(0.5) * u3);
-  // 1 <= u < 2
-  const Real p_mid = ih * (Real(4.0 / 3.0) * u2 - u3 + Real(0.3) * u2 * u2 -
-                           u2 * u3 / Real(30.0) - Real(1.6)) + ir / Real(15.0);
-  const Real f_mid = ir3 * (Real(-1.0 / 15.0) + Real(8.0 / 3.0) * u3 - Real(3.0) * u2 * u2 +
-                            Real(1.2) * u2 * u3 - u3 * u3 / Real(6.0));
+  // 1 <= u < 2, as Newtonian less the mass outside r, in w = 2 - u: the same polynomials as
+  // the expansion in u, without its cancellation (terms ~40 times the result near u = 2,
+  // which cost float 2e-6 there)
+  const Real w = Real(2.0) - u, w4 = w * w * w * w;
+  const Real q = Real(1.0) - Real(0.8) * w + w * w / Real(6.0);
+  const Real p_mid = -ir + w4 * (q * ir - ih * (Real(0.5) - Real(0.2) * w));
+  const Real f_mid = ir3 * (Real(1.0) - w4 * q);
   const bool newtonian = r2 >= Real(4.0) * h * h;
   const bool inner = u < Real(1.0);
   p = newtonian ? -ir : (inner ? p_in : p_mid);
