@@ -5,6 +5,8 @@ On Plummer spheres (G = 1, total mass 1, scale radius 1, truncated at 20, no sof
 and 1e5 particles (and 1e6 with --big), one core, it measures for every code and parameter the
 time of one force evaluation (tree build included, best of --reps) and the rms and 99th
 percentile relative force error against the exact sum on a random subset of ~1000 targets.
+--scene disk or rubble runs the same on a thin exponential disk or a clumpy rubble pile
+(bench/accuracy/run_gravity_accuracy.py uses those, with pkddem's tree alone).
 All codes see identical particles (written once to a binary file that our C++ driver
 bench/gravity/gravity_bench.cpp reads). Writes bench/results/gravity.md and
 bench/results/gravity_error_vs_time.png.
@@ -71,6 +73,63 @@ def plummer(n, seed):
     return np.ascontiguousarray(x), np.full(n, 1.0 / n)
 
 
+def thin_disk(n, seed, z_scale=0.02, r_max=10.0):
+    """An exponential disk, surface density ~ exp(-R), scale length 1, truncated at r_max, with a
+    Gaussian vertical profile of standard deviation z_scale (thickness << radius); equal masses
+    summing to 1, centred on the centre of mass."""
+    rng = np.random.default_rng(seed)
+    r = np.empty(0)
+    while r.size < n:
+        rr = rng.gamma(2.0, 1.0, 2 * n)    # p(R) dR ~ R exp(-R) dR
+        r = np.concatenate([r, rr[rr < r_max]])
+    r = r[:n]
+    ph = 2.0 * np.pi * rng.random(n)
+    x = np.stack([r * np.cos(ph), r * np.sin(ph), z_scale * rng.standard_normal(n)], axis=1)
+    x -= x.mean(axis=0)
+    return np.ascontiguousarray(x), np.full(n, 1.0 / n)
+
+
+def rubble_pile(n, seed, clumps=20, r_min=0.15, r_max=0.35, jitter=0.1):
+    """A clumpy rubble pile of radius ~1: `clumps` balls of radii uniform in [r_min, r_max], placed
+    at random without overlapping (they may touch) inside the unit sphere, filled with equal
+    grains on a simple cubic lattice of one spacing d (touching grains of diameter d, jittered by
+    jitter * d so that no force cancels by symmetry); about n grains in all, masses summing to 1."""
+    rng = np.random.default_rng(seed)
+    centres, radii = [], []
+    while len(centres) < clumps:
+        rc = rng.uniform(r_min, r_max)
+        c = rng.uniform(-1.0, 1.0, 3) * (1.0 - rc)
+        if np.linalg.norm(c) > 1.0 - rc:
+            continue
+        if all(np.linalg.norm(c - q) >= rc + rq for q, rq in zip(centres, radii)):
+            centres.append(c)
+            radii.append(rc)
+    volume = sum(4.0 / 3.0 * np.pi * rc ** 3 for rc in radii)
+    d = (volume / (1.02 * n)) ** (1.0 / 3.0)
+    while True:
+        pts = []
+        for c, rc in zip(centres, radii):
+            k = int(np.ceil(rc / d)) + 1
+            g = np.arange(-k, k + 1) * d
+            grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
+            grid += rng.uniform(-0.5, 0.5, 3) * d      # the lattice's origin differs per clump
+            grid = grid[np.linalg.norm(grid, axis=1) <= rc]
+            pts.append(c + grid + jitter * d * rng.uniform(-1.0, 1.0, grid.shape))
+        x = np.concatenate(pts)
+        if len(x) >= n:
+            break
+        d *= 0.99
+    x = x[np.sort(rng.choice(len(x), n, replace=False))]    # exactly n: a few grains missing
+    x -= x.mean(axis=0)
+    return np.ascontiguousarray(x), np.full(n, 1.0 / n)
+
+
+SCENES = {"plummer": plummer, "disk": thin_disk, "rubble": rubble_pile}
+SCENE_TITLES = {"plummer": "Plummer sphere",
+                "disk": "thin exponential disk (scale length 1, thickness 0.02)",
+                "rubble": "clumpy rubble pile (20 lattice-packed clumps in a unit sphere)"}
+
+
 def exact_subset(x, m, idx):
     out = np.zeros((len(idx), 3))
     chunk = max(1, int(2e6 // len(x)))
@@ -89,8 +148,8 @@ def errors(a, exact, idx):
     return float(np.sqrt(np.mean(e ** 2))), float(np.percentile(e, 99))
 
 
-def run_ours(exe, path, n, reps, workdir):
-    args = [exe, path, workdir, str(reps)] + [f"{t}:{o}:{b}" for t, o, b in OUR_GRID]
+def run_ours(exe, path, n, reps, workdir, grid=None):
+    args = [exe, path, workdir, str(reps)] + [f"{t}:{o}:{b}" for t, o, b in (grid or OUR_GRID)]
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
     rows = []
     for line in out.split("\n"):
@@ -208,6 +267,10 @@ def main():
     ap.add_argument("--reps", type=int, default=3, help="repeats per point; the best is kept")
     ap.add_argument("--bench-exe", default=None, help="pkddem_gravity_bench binary")
     ap.add_argument("--skip", default="", help="comma list of codes to skip: rebound,pytreegrav,fmm3dpy")
+    ap.add_argument("--scene", default="plummer", choices=sorted(SCENES),
+                    help="particles: plummer (default), disk (thin exponential disk) or rubble "
+                         "(clumpy rubble pile); reports other than plummer's get the scene's name "
+                         "(gravity_SCENE.md)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results"))
     args = ap.parse_args()
     if args.core >= 0:
@@ -222,15 +285,15 @@ def main():
     if exe is None or not os.path.exists(exe):
         sys.exit("pkddem_gravity_bench not found: build it (ninja -C build pkddem_gravity_bench) "
                  "or pass --bench-exe")
+    skip = set(s for s in args.skip.split(",") if s)
     missing = []
-    for mod in ("rebound", "pytreegrav", "fmm3dpy", "matplotlib"):
+    for mod in [c for c in ("rebound", "pytreegrav", "fmm3dpy") if c not in skip] + ["matplotlib"]:
         try:
             __import__(mod)
         except ImportError:
             missing.append(mod)
     if missing:
         sys.exit(f"missing {', '.join(missing)}: .venv/bin/pip install -r bench/requirements-bench.txt")
-    skip = set(s for s in args.skip.split(",") if s)
 
     sizes = [10_000, 100_000] + ([1_000_000] if args.big else [])
     load_before = os.getloadavg()
@@ -238,8 +301,8 @@ def main():
     results = {}
     with tempfile.TemporaryDirectory() as work:
         for n in sizes:
-            x, m = plummer(n, 1000 + n)
-            path = os.path.join(work, f"plummer_{n}.bin")
+            x, m = SCENES[args.scene](n, 1000 + n)
+            path = os.path.join(work, f"{args.scene}_{n}.bin")
             with open(path, "wb") as f:
                 np.array([n], dtype=np.int64).tofile(f)
                 x.tofile(f)
@@ -270,7 +333,7 @@ def main():
 def write_report(args, results, sizes, load_before, load_after, elapsed):
     os.makedirs(args.out, exist_ok=True)
     codes = ["pkddem tree", "REBOUND tree", "pytreegrav", "fmm3dpy"]
-    lines = ["# Gravity: force error against cost (Plummer sphere, one core)", ""]
+    lines = [f"# Gravity: force error against cost, one core: {SCENE_TITLES[args.scene]}", ""]
     cmd = "python bench/gravity/run_gravity_bench.py " + " ".join(sys.argv[1:])
     lines += [f"- Command: `{cmd.strip()}`",
               f"- Date: {datetime.datetime.now().isoformat(timespec='minutes')}",
@@ -327,7 +390,8 @@ def write_report(args, results, sizes, load_before, load_after, elapsed):
             lines.append(f"| {r['code']} | {r['params']} | {n} | {r['time']:.4f} | {r['cpu']:.4f} | "
                          f"{1e6 * r['time'] / n:.2f} | {r['rms']:.2e} | {r['p99']:.2e} | {r['note']} |")
     lines.append("")
-    md = os.path.join(args.out, "gravity.md")
+    suffix = "" if args.scene == "plummer" else f"_{args.scene}"
+    md = os.path.join(args.out, f"gravity{suffix}.md")
     with open(md, "w") as f:
         f.write("\n".join(lines))
     print(f"wrote {md}")
@@ -350,10 +414,10 @@ def write_report(args, results, sizes, load_before, load_after, elapsed):
         ax.axhline(5e-5, color="grey", lw=0.5, ls="--")
         ax.set_xlabel("time per evaluation per particle (us)")
         ax.set_ylabel("rms relative force error")
-        ax.set_title(f"Plummer sphere, N = {n:g}, one core")
+        ax.set_title(f"{SCENE_TITLES[args.scene].split(' (')[0]}, N = {n:g}, one core")
         ax.legend(fontsize=8)
     fig.tight_layout()
-    png = os.path.join(args.out, "gravity_error_vs_time.png")
+    png = os.path.join(args.out, f"gravity{suffix}_error_vs_time.png")
     fig.savefig(png, dpi=120)
     print(f"wrote {png}")
 
