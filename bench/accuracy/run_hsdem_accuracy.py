@@ -360,6 +360,12 @@ def part_b(report):
         for r in rr:
             ax.annotate(r["step"].split(" =")[0], (r["cost"], max(r["err1"], 1e-6)), fontsize=7)
         bx.semilogx([r["cost"] for r in rr], [r["T20"] for r in rr], mark, label=name)
+    for f, mark in zip(B_KN_FACTORS, ("^-", "v-")):
+        rr = [r for r in stiff if r["factor"] == f]
+        ax.loglog([r["cost"] for r in rr], [r["err1"] for r in rr], mark,
+                  label=f"ssdem, kn x{f} (run to t = 1)")
+        for r in rr:
+            ax.annotate(f"tau/{r['div']}", (r["cost"], r["err1"]), fontsize=7)
     bx.axhspan(ref["T20"] * (1 - noise_sd), ref["T20"] * (1 + noise_sd), color="grey", alpha=0.3,
                label="hsdem +- seed spread")
     bx.axhline(haff(B_TEND), color="k", ls=":", label="Haff, hsdem's t0")
