@@ -34,6 +34,17 @@ inline Vec3 cross(const Vec3 &a, const Vec3 &b)
 }
 inline double norm2(const Vec3 &a) { return dot(a, a); }
 inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+// v / |v| for a v of any length, given by a user (its squares may underflow or overflow, so it
+// is divided by its largest component first); false, and unit untouched, for zero or inf/NaN
+inline bool unit_of_any_length(const Vec3 &v, Vec3 &unit)
+{
+  const double big = std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
+  if (!(big > 0.0) || !std::isfinite(big) || std::isnan(v.x + v.y + v.z)) return false;
+  const Vec3 scaled{v.x / big, v.y / big, v.z / big};
+  const double len = norm(scaled);
+  unit = {scaled.x / len, scaled.y / len, scaled.z / len};
+  return true;
+}
 // (& not &&: no branches, for vectorisable kernels)
 inline bool is_zero(const Vec3 &a) { return (a.x == 0.0) & (a.y == 0.0) & (a.z == 0.0); }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace pkddem {
@@ -170,6 +171,14 @@ bool shell_contact(const WallGeometry &w, const Vec3 &c, double radius, WallCont
 
 }    // namespace
 
+// a value as the messages show it
+static std::string shown(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
 std::string check_wall(const WallGeometry &w)
 {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -189,22 +198,24 @@ std::string check_wall(const WallGeometry &w)
   }
   if (!positive(norm(w.orient))) return "orient must be a nonzero vector";
   if (w.type == WallType::Plane) return "";
-  if (!positive(w.radius)) return "radius must be > 0";
+  if (!positive(w.radius)) return "radius must be > 0, not " + shown(w.radius);
   if (w.type == WallType::Disk && !(w.hole_radius >= 0.0 && w.hole_radius < w.radius))
-    return "hole-radius must lie in [0, radius)";
+    return "hole-radius must lie in [0, radius), not " + shown(w.hole_radius) + " (radius " +
+        shown(w.radius) + ")";
   if (w.type == WallType::CylinderFinite) {
-    if (!positive(w.length)) return "length must be > 0";
-    if (!(std::fabs(w.taper) < 1.0)) return "taper must lie in (-1, 1)";
+    if (!positive(w.length)) return "length must be > 0, not " + shown(w.length);
+    if (!(std::fabs(w.taper) < 1.0)) return "taper must lie in (-1, 1), not " + shown(w.taper);
   }
   if (w.type == WallType::Shell && !(w.open_angle >= 0.0 && w.open_angle < 2.0 * kPi))
-    return "open-angle must lie in [0, 360) degrees";
+    return "open-angle must lie in [0, 360) degrees, not " + shown(w.open_angle * 180.0 / kPi);
   return "";
 }
 
 void normalize_wall(WallGeometry &w)
 {
-  const double len = norm(w.orient);
-  if (len > 0.0) w.orient = (1.0 / len) * w.orient;
+  // orient may have any length (0 0 1e-200 and 0 0 1e200 included); a zero one stays zero,
+  // which check_wall refuses
+  unit_of_any_length(w.orient, w.orient);
 }
 
 bool wall_contact(const WallGeometry &wall, const Vec3 &centre, double radius, WallContact &out)

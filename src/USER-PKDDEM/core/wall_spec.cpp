@@ -164,8 +164,7 @@ std::string parse_wall_words(const std::vector<std::string> &words, WallSpec &ou
     else if (key == "osc-ampl") m.osc_ampl = v[0];
     else if (key == "osc-freq") m.osc_freq = v[0];
     else if (key == "osc-vec") {
-      if (!(norm(vec) > 0.0)) return "osc-vec must be a nonzero vector";
-      m.osc_vec = (1.0 / norm(vec)) * vec;
+      if (!unit_of_any_length(vec, m.osc_vec)) return "osc-vec must be a nonzero vector";
     }
     else if (key == "osc-phase") m.osc_phase = v[0] * kPi / 180.0;
     else if (key == "ang-speed") m.ang_speed = v[0];
