@@ -353,26 +353,36 @@ static constexpr double SPEED_STEP_FRACTION = 0.1;
 
 void PairSSDEM::check_timestep()
 {
-  if (!check_flag) return;
   const int ntypes = atom->ntypes;
   const double big = std::numeric_limits<double>::max();
-  // one MIN reduction: per type the lightest sphere, then the smallest radius and minus the
-  // largest speed squared
-  const int n = ntypes + 3;
+  // one MIN reduction: per type the lightest sphere, then the smallest radius, minus the
+  // largest speed squared, and the lowest ID of an atom whose velocity or spin is not finite
+  // (NaN passes every min and comparison here, and LAMMPS itself finds it only once it
+  // reaches the positions; this part runs with 'check no' too)
+  const int n = ntypes + 4;
   check_local.assign(n, big);
   check_global.resize(n);
   const double *rmass = atom->rmass, *radius = atom->radius;
   const int *type = atom->type;
-  double **v = atom->v;
-  double rmin = big, minus_v2 = 0.0;
+  const tagint *tag = atom->tag;
+  double **v = atom->v, **omega = atom->omega;
+  double rmin = big, minus_v2 = 0.0, not_finite = big;
   for (int i = 0; i < atom->nlocal; i++) {
     check_local[type[i]] = std::min(check_local[type[i]], rmass[i]);
     rmin = std::min(rmin, radius[i]);
     minus_v2 = std::min(minus_v2, -(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]));
+    bool finite = true;
+    for (int d = 0; d < 3; d++) finite &= std::isfinite(v[i][d]) & std::isfinite(omega[i][d]);
+    if (!finite) not_finite = std::min(not_finite, static_cast<double>(tag[i]));
   }
   check_local[ntypes + 1] = rmin;
   check_local[ntypes + 2] = minus_v2;
+  check_local[ntypes + 3] = not_finite;
   MPI_Allreduce(check_local.data(), check_global.data(), n, MPI_DOUBLE, MPI_MIN, world);
+  if (check_global[ntypes + 3] < big)
+    error->all(FLERR, "Pair style ssdem: atom {:.0f} has a velocity or spin that is not finite "
+               "(nan or inf) at step {}", check_global[ntypes + 3], update->ntimestep);
+  if (!check_flag) return;
   const double *lightest = check_global.data();
   const double dt = update->dt;
 
