@@ -394,17 +394,33 @@ void FixHsdem::check_skin(double dt)
 {
   // Every atom must stay within skin/2 of where it was at the last re-neighboring for the whole
   // drift, so that ghosts and candidate pairs hold every possible contact.
+  // With them, the atoms the drift cannot handle: minus the lowest ID of an atom whose radius
+  // is not > 0 (a collision's spin change divides by I = 2/5 m R^2), and of one whose
+  // position or velocity is not finite (NaN slips through every comparison below).
   double **x = atom->x, **v = atom->v;
-  double worst[2] = {0.0, 0.0};    // displacement since neighboring + drift, drift alone
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const double none = -std::numeric_limits<double>::max();
+  // displacement since neighboring + drift, drift alone, the two IDs (negated)
+  double worst[4] = {0.0, 0.0, none, none};
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     const double since = pkddem::norm(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i]));
     const double step = pkddem::norm(Vec3::load(v[i])) * dt;
     worst[0] = std::max(worst[0], since + step);
     worst[1] = std::max(worst[1], step);
+    if (!(radius[i] > 0.0 && std::isfinite(radius[i])))
+      worst[2] = std::max(worst[2], -static_cast<double>(tag[i]));
+    if (!std::isfinite(since + step)) worst[3] = std::max(worst[3], -static_cast<double>(tag[i]));
   }
-  double all[2];
-  MPI_Allreduce(worst, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  double all[4];
+  MPI_Allreduce(worst, all, 4, MPI_DOUBLE, MPI_MAX, world);
+  if (all[2] > none)
+    error->all(FLERR, "Fix hsdem {}: atom {:.0f} has a radius that is not > 0 at step {}: hard "
+               "spheres need radius > 0 (set its diameter)", id, -all[2], update->ntimestep);
+  if (all[3] > none)
+    error->all(FLERR, "Fix hsdem {}: atom {:.0f} has a position or velocity that is not finite "
+               "(nan or inf) at step {}", id, -all[3], update->ntimestep);
   const double half_skin = 0.5 * neighbor->skin;
   if (all[1] > half_skin)
     error->all(FLERR, "Fix hsdem: an atom moves {:.6g} in one step; the neighbor skin must be "
