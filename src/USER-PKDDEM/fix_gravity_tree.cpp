@@ -321,6 +321,14 @@ void FixGravityTree::post_force(int)
   pkddem::GravityTree tree(options);
   tree.build(n, x_local.data(), m_local.data(), eps_from_radius ? eps_local.data() : nullptr);
   const double build_seconds = seconds_since(start);
+  // (atoms at one point are owned by one rank: its tree holds both)
+  int same_a = -1, same_b = -1;
+  if (tree.coincident_unsoftened(same_a, same_b))
+    error->one(FLERR, "Fix gravity/tree {}: atoms {} and {} are at the same position ({}, {}, "
+               "{}) at step {}, unsoftened: their force is infinite; move them apart, or give "
+               "softening plummer or spline with eps > 0", id, atom->tag[members[same_a]],
+               atom->tag[members[same_b]], x_local[3 * same_a], x_local[3 * same_a + 1],
+               x_local[3 * same_a + 2], update->ntimestep);
 
   start = std::chrono::steady_clock::now();
   std::vector<GravityExport> received;

@@ -803,6 +803,36 @@ struct BuildParticle {
 };
 }    // namespace
 
+bool GravityTree::coincident_unsoftened(int &i, int &j) const
+{
+  auto same = [&](int a, int b) {
+    return x_[a] == x_[b] && y_[a] == y_[b] && z_[a] == z_[b] && eps_[a] + eps_[b] == 0.0;
+  };
+  for (const Node &nd : nodes_) {
+    if (nd.left >= 0) {
+      // a cell split only by count (all its particles at one point): its halves' particles
+      // coincide across them
+      const bool point = nd.lo[0] == nd.hi[0] && nd.lo[1] == nd.hi[1] && nd.lo[2] == nd.hi[2];
+      if (!point) continue;
+      for (int b = nd.first + 1; b < nd.first + nd.count; b++)
+        if (same(nd.first, b)) {
+          i = perm_[nd.first];
+          j = perm_[b];
+          return true;
+        }
+      continue;
+    }
+    for (int a = nd.first; a < nd.first + nd.count; a++)
+      for (int b = a + 1; b < nd.first + nd.count; b++)
+        if (same(a, b)) {
+          i = perm_[a];
+          j = perm_[b];
+          return true;
+        }
+  }
+  return false;
+}
+
 void GravityTree::build(int n, const double *x, const double *m, const double *eps)
 {
   const double start = now();

@@ -158,6 +158,13 @@ class GravityTree {
                 const GravityCellRecord *global_moments, double *acc, double *pot,
                 GravityStats *stats) const;
 
+  // Two particles at the same point that are not softened (eps_i + eps_j = 0): their force
+  // is infinite, and the kernels, which take r = 0 for a particle's own pair, would drop it.
+  // Sets i, j (as given to build) and returns true for the first such pair found. Such pairs
+  // always share a leaf, or a cell of zero size that held more than a bucket; so this scans
+  // the leaves, O(n bucket).
+  bool coincident_unsoftened(int &i, int &j) const;
+
   int size() const { return n_; }
   int cell_count() const { return static_cast<int>(nodes_.size()); }
   const GravityOptions &options() const { return opt_; }
