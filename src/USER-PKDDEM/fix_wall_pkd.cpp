@@ -18,6 +18,7 @@
 #include "update.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <string>
 
@@ -84,7 +85,8 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   extvector = 1;
   restart_peratom = 1;
   create_attribute = 1;
-  history_size = static_cast<int>(walls.size()) * SsdemHistory::size;
+  history_size = mesh ? pkddem::kMeshSlotsPerAtom * pkddem::kMeshSlotDoubles
+                      : static_cast<int>(walls.size()) * SsdemHistory::size;
   pkdcompat::set_maxexchange(this, comm, history_size);
 #if PKDDEM_LIGGGHTS
   // LIGGGHTS resets every atom of a just-created fix with set_arrays at the next run's setup,
@@ -159,11 +161,18 @@ void FixWallPkd::parse_inline(int narg, char **arg)
     if (!pkddem::read_stl(path, scale, shift, triangles, stl_problem))
       error->all(FLERR, "Fix wall/pkd: {}", stl_problem);
     walls_from = "STL file " + path;
+    // soft contacts see one mesh; fix hsdem's hard collisions see the facets as triangles
+    std::vector<std::array<Vec3, 3>> corners;
     for (const auto &t : triangles) {
       WallSpec w = common;
       w.geometry = t;
       walls.push_back(w);
+      corners.push_back({t.origin, t.origin + t.vertex1, t.origin + t.vertex2});
     }
+    mesh = std::make_unique<pkddem::MeshSurface>();
+    const std::string mesh_problem = mesh->build(corners);
+    if (!mesh_problem.empty()) error->all(FLERR, "Fix wall/pkd: {}: {}", path, mesh_problem);
+    mesh_spec = common;
     return;
   }
 
@@ -189,8 +198,15 @@ static const char *wall_type_word(pkddem::WallType type)
   return "wall";
 }
 
+std::string FixWallPkd::describe_mesh() const
+{
+  return "the mesh of " + std::to_string(mesh->facet_count()) + " facets in " + walls_from +
+      " of fix wall/pkd " + id;
+}
+
 std::string FixWallPkd::describe_wall(std::size_t w) const
 {
+  if (mesh && !hard) return describe_mesh();
   std::string out = "wall " + std::to_string(w + 1) + " (" + wall_type_word(walls[w].geometry.type);
   if (!walls_from.empty()) out += " of " + std::to_string(walls.size()) + " in " + walls_from;
   return out + ") of fix wall/pkd " + id;
@@ -225,7 +241,9 @@ void FixWallPkd::init()
   stiffest_material.assign(ntypes + 1, pkddem::SsdemMaterial());
   wall_speed_bound = 0.0;
   terms = pkddem::SsdemTerms();
-  for (std::size_t w = 0; w < walls.size(); w++) {
+  // a mesh's facets share one motion and material: its first stands for all
+  const std::size_t soft_walls = mesh ? 1 : walls.size();
+  for (std::size_t w = 0; w < soft_walls; w++) {
     const pkddem::SsdemMaterialSpec &given = walls[w].material;
     wall_speed_bound = std::max(wall_speed_bound, pkddem::wall_speed_bound(walls[w]));
     for (int t = 1; t <= ntypes; t++) {
@@ -244,6 +262,19 @@ void FixWallPkd::init()
     }
   }
   if (terms.damping || terms.rolling || terms.twisting) pair->request_prediction();
+
+  if (mesh) {
+    // the search grid's cells are at least the largest sphere's radius (in the mesh's own
+    // frame: the mesh only translates, so the grid never needs rebuilding as it moves)
+    double rmax_local = 0.0, rmax = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) rmax_local = std::max(rmax_local, atom->radius[i]);
+    MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (rmax != mesh_grid_reach) {
+      mesh->build_grid(rmax);
+      mesh_grid_reach = rmax;
+    }
+  }
 }
 
 double FixWallPkd::contact_time_factor(int t, std::size_t &wall,
@@ -282,6 +313,10 @@ void FixWallPkd::contacts(bool advance)
 
   std::fill(totals_local, totals_local + 7, 0.0);
   totals_summed = false;
+  if (mesh) {
+    mesh_contacts(advance);
+    return;
+  }
 
   for (std::size_t w = 0; w < walls.size(); w++) {
     const pkddem::WallGeometry now = pkddem::wall_at(walls[w], time);
@@ -322,6 +357,74 @@ void FixWallPkd::contacts(bool advance)
       torque[i][2] += c.torque_p.z;
       // on the wall: the opposite force at the contact point, and the couple
       const Vec3 wall_torque = cross(touch.point - now.origin, -c.force) + c.torque_n;
+      totals_local[0] -= c.force.x;
+      totals_local[1] -= c.force.y;
+      totals_local[2] -= c.force.z;
+      totals_local[3] += wall_torque.x;
+      totals_local[4] += wall_torque.y;
+      totals_local[5] += wall_torque.z;
+      totals_local[6] += 1.0;
+    }
+  }
+}
+
+// An STL mesh: each atom's contacts by the mesh's one-contact-per-surface rule, each with the
+// history of its slot (core/mesh_surface.h).
+void FixWallPkd::mesh_contacts(bool advance)
+{
+  double **x = atom->x;
+  double **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask, *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const double time = pkdcompat::simulation_time(update, update->ntimestep);
+  const double fatal = pair->overlap_error_fraction();
+  // the mesh only translates (no ang-speed): its frame is shifted by the origin's motion
+  const pkddem::WallGeometry now = pkddem::wall_at(mesh_spec, time);
+  const Vec3 shift = now.origin - mesh_spec.geometry.origin;
+  const Vec3 no_spin{};
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const Vec3 centre = Vec3::load(x[i]);
+    mesh->contacts(centre - shift, radius[i], mesh_found);
+    if (!pkddem::assign_mesh_slots(*mesh, mesh_found, history[i], pkddem::kMeshSlotsPerAtom,
+                                   mesh_slot_of))
+      pkdcompat::error_one(lmp, FLERR, "Fix wall/pkd: atom {} touches {} in {} places at step "
+                 "{}, more than the {} contacts one sphere may have with one mesh (a sphere "
+                 "far larger than the facets, or deep in a concave pocket)", atom->tag[i],
+                 describe_mesh(), mesh_found.size(), update->ntimestep,
+                 pkddem::kMeshSlotsPerAtom);
+    if (mesh_found.empty()) continue;
+    // as pair ssdem sees it (at a run's setup, the last step's velocities)
+    const SsdemSphere s = pair->sphere_now(i);
+    for (std::size_t k = 0; k < mesh_found.size(); k++) {
+      const pkddem::MeshContact &touch = mesh_found[k];
+      if (touch.overlap > fatal * radius[i])
+        pkdcompat::error_one(lmp, FLERR, "Fix wall/pkd: atom {} overlaps {} by {:.3g} of its "
+                   "radius ({:.3g}) at step {}, beyond pair_style ssdem's overlap/error {}. If at "
+                   "the first step, the atom starts inside the wall: create atoms clear of it; "
+                   "otherwise it moved too far in one step: reduce the timestep, or raise kn (the "
+                   "wall's own kn keyword, else the atom type's pair_coeff kn)", atom->tag[i],
+                   describe_mesh(), touch.overlap / radius[i], touch.overlap,
+                   update->ntimestep, fatal);
+      const Vec3 point = touch.point + shift;
+      double *slot = history[i] + mesh_slot_of[k] * pkddem::kMeshSlotDoubles + 2;
+      SsdemHistory h = SsdemHistory::unpack(slot);
+      SsdemContact c;
+      const Vec3 wall_v = pkddem::wall_velocity_at(mesh_spec, now, point, time);
+      pkddem::ssdem_wall_contact_dynamic(terms, params[type[i]], s, touch.normal, touch.overlap,
+                                         wall_v, no_spin, h, dt, advance, c);
+      if (advance) h.pack(slot);
+
+      f[i][0] += c.force.x;
+      f[i][1] += c.force.y;
+      f[i][2] += c.force.z;
+      torque[i][0] += c.torque_p.x;
+      torque[i][1] += c.torque_p.y;
+      torque[i][2] += c.torque_p.z;
+      const Vec3 wall_torque = cross(point - now.origin, -c.force) + c.torque_n;
       totals_local[0] -= c.force.x;
       totals_local[1] -= c.force.y;
       totals_local[2] -= c.force.z;
@@ -388,6 +491,11 @@ void FixWallPkd::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  if (static_cast<int>(extra[nlocal][m]) != history_size + 1 && mesh)
+    error->one(FLERR, "Fix wall/pkd {}: the restart file holds {} doubles of wall history per "
+               "atom, this fix's mesh has {} ({} contact slots): was it written with another "
+               "wall, or by a version that made each STL facet a wall?", id,
+               static_cast<int>(extra[nlocal][m]) - 1, history_size, pkddem::kMeshSlotsPerAtom);
   if (static_cast<int>(extra[nlocal][m]) != history_size + 1)
     error->one(FLERR, "Fix wall/pkd {}: the restart file holds history for {} walls, this fix "
                "has {}", id, (static_cast<int>(extra[nlocal][m]) - 1) / SsdemHistory::size,

@@ -7,9 +7,11 @@
 #include "engine_compat.h"
 #include "fix.h"
 
+#include "core/mesh_surface.h"
 #include "core/ssdem_contact.h"
 #include "core/wall_spec.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,10 +58,17 @@ class FixWallPkd : public Fix {
 #endif
 
  private:
-  std::vector<pkddem::WallSpec> walls;
+  std::vector<pkddem::WallSpec> walls;    // an STL file's facets as triangle walls for fix hsdem
+  // an STL file as one mesh wall (soft contacts): its facets, its motion and material
+  std::unique_ptr<pkddem::MeshSurface> mesh;
+  pkddem::WallSpec mesh_spec;
+  double mesh_grid_reach = -1.0;    // the sphere radius the mesh's search grid was sized for
+  std::vector<pkddem::MeshContact> mesh_found;
+  std::vector<int> mesh_slot_of;
   std::string walls_from;    // "STL file F" or "wall file F", or "" for one wall given inline
   bool hard;    // used by fix hsdem (see make_hard)
-  int history_size;    // doubles per atom: one SsdemHistory per wall
+  // doubles per atom: one SsdemHistory per wall, or for a mesh kMeshSlotsPerAtom contact slots
+  int history_size;
   double **history;    // per atom, history_size
 
   PairSSDEM *pair;
@@ -76,6 +85,8 @@ class FixWallPkd : public Fix {
 
   void parse_inline(int narg, char **arg);
   void contacts(bool advance);
+  void mesh_contacts(bool advance);
+  std::string describe_mesh() const;
 };
 
 }    // namespace LAMMPS_NS

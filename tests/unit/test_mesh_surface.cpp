@@ -289,7 +289,8 @@ TEST(MeshSurface, FacetedCylinderIsTheCylinderWithinFacetingError)
     m.contacts(c, r, found);
     ASSERT_EQ(found.size(), 1u) << "phi " << phi << " rho " << rho;
     worst_overlap = std::max(worst_overlap, std::fabs(found[0].overlap - want.overlap));
-    worst_angle = std::max(worst_angle, std::acos(std::min(1.0, dot(found[0].normal, want.normal))));
+    const double cos = std::min(1.0, dot(found[0].normal, want.normal));
+    worst_angle = std::max(worst_angle, std::acos(cos));
   }
   EXPECT_LE(worst_overlap, faceting + kTol);
   EXPECT_LE(worst_angle, kPi / n + 1e-9);
@@ -418,5 +419,6 @@ TEST(MeshSurface, TwoContactsKeepTheirSlots)
       h.pack(slot);
     }
   }
-  EXPECT_EQ(SsdemHistory::unpack(slots + 2).age, SsdemHistory::unpack(slots + kMeshSlotDoubles + 2).age);
+  EXPECT_EQ(SsdemHistory::unpack(slots + 2).age,
+            SsdemHistory::unpack(slots + kMeshSlotDoubles + 2).age);
 }

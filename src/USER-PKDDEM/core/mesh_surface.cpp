@@ -274,6 +274,14 @@ void MeshSurface::facets_near_brute_force(const Vec3 &centre, double reach,
 
 void MeshSurface::facets_near(const Vec3 &centre, double reach, std::vector<int> &out) const
 {
+  candidates(centre, reach, out);
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](int f) { return !(facet_distance(f, centre) < reach); }),
+            out.end());
+}
+
+void MeshSurface::candidates(const Vec3 &centre, double reach, std::vector<int> &out) const
+{
   out.clear();
   if (cell_start_.empty()) return;    // no facets
   int range[3][2];
@@ -294,9 +302,6 @@ void MeshSurface::facets_near(const Vec3 &centre, double reach, std::vector<int>
       }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
-  out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](int f) { return !(facet_distance(f, centre) < reach); }),
-            out.end());
 }
 
 void MeshSurface::resolve(const Vec3 &centre, double radius, bool dedup,
@@ -304,7 +309,7 @@ void MeshSurface::resolve(const Vec3 &centre, double radius, bool dedup,
 {
   out.clear();
   thread_local std::vector<int> near;
-  facets_near(centre, radius, near);
+  candidates(centre, radius, near);    // each is measured below
   for (int f : near) {
     MeshContact c;
     c.facet = f;

@@ -17,8 +17,10 @@
 // 30 degrees unless set) count once, the deepest: a sphere inside a faceted cylinder touches
 // two facets where they meet at a shallow concave crease. So a flat mesh gives exactly the
 // plane's contact (one, along its normal); a convex ridge one edge contact; a concave corner
-// sharper than the smooth angle one contact per face. eps is round-off (1e-12 of the mesh's size); the
-// face/edge and edge/vertex decisions read the same numbers, so they never both hold.
+// sharper than the smooth angle one contact per face. eps is round-off (1e-12 of the mesh's
+// size); the face/edge and edge/vertex decisions read the same numbers, so they never both
+// hold (within eps of a vertex a face and the vertex may both pass: a band of 1e-12).
+// The search grid lives in the mesh's own frame: a mesh that translates never rebuilds it.
 #ifndef PKDDEM_CORE_MESH_SURFACE_H
 #define PKDDEM_CORE_MESH_SURFACE_H
 
@@ -116,6 +118,8 @@ class MeshSurface {
   std::array<int, 3> dims_{{0, 0, 0}};
   std::vector<int> cell_start_, cell_facets_;
 
+  // the facets of the grid cells that the box of side 2 reach about c touches, ascending
+  void candidates(const Vec3 &c, double reach, std::vector<int> &out) const;
   double side(int f, int k, const Vec3 &c) const;    // (c - vertex[k]).inward[k]
   bool face_interior(int f, const Vec3 &c) const;
   bool edge_passes(int e, const Vec3 &c) const;
