@@ -259,6 +259,7 @@ void FixWallPkd::init()
       terms.friction |= (m.mus > 0.0);
       terms.rolling |= (m.mur > 0.0);
       terms.twisting |= (m.mut > 0.0);
+      terms.limit_damping |= m.limit_damping && m.en < 1.0;
     }
   }
   if (terms.damping || terms.rolling || terms.twisting) pair->request_prediction();

@@ -101,11 +101,13 @@ static const std::vector<std::string> &style_keywords()
   return keywords;
 }
 
-// pair_coeff ssdem's keywords: a material from a file, then the material's own values
+// pair_coeff ssdem's keywords: a material from a file, then the material's own values, and
+// the limit_damping flag
 static std::vector<std::string> coeff_keywords()
 {
   std::vector<std::string> keywords = {"material"};
   for (const std::string &k : pkddem::ssdem_material_keywords()) keywords.push_back(k);
+  keywords.emplace_back("limit_damping");
   return keywords;
 }
 
@@ -136,6 +138,7 @@ void PairSSDEM::settings(int narg, char **arg)
 
 /* ----------------------------------------------------------------------
    pair_coeff I J [material FILE NAME] [kn V] [kt V] [en V] [et V] [mus V] [mur V] [mut V]
+              [limit_damping]
 ------------------------------------------------------------------------- */
 
 void PairSSDEM::coeff(int narg, char **arg)
@@ -206,6 +209,10 @@ void PairSSDEM::coeff(int narg, char **arg)
       if (!problem.empty()) error->all(FLERR, "Pair_coeff ssdem: {}", problem);
       if (first_keyword.empty()) first_keyword = key;
       iarg += 2;
+    } else if (key == "limit_damping") {    // a flag, as in pair granular
+      spec.set_limit_damping();
+      if (first_keyword.empty()) first_keyword = key;
+      iarg += 1;
     } else {
       error->all(FLERR, "Pair_coeff ssdem: unknown keyword {}; valid keywords: {}", key,
                  pkddem::keyword_list(coeff_keywords()));
@@ -275,6 +282,7 @@ void PairSSDEM::init_style()
       terms.friction |= (m.mus > 0.0);
       terms.rolling |= (m.mur > 0.0);
       terms.twisting |= (m.mut > 0.0);
+      terms.limit_damping |= m.limit_damping && m.en < 1.0;
     }
   }
 
@@ -564,7 +572,8 @@ void PairSSDEM::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   update_rigid_masses();
-  switch (terms.index()) {
+  // (the clamp, index() & 16, is the batch's choice: ssdem_batch_eval reads terms)
+  switch (terms.index() & 15) {
 #define PKDDEM_CASE(I) \
   case I: eval<(I & 1) != 0, (I & 2) != 0, (I & 4) != 0, (I & 8) != 0>(eflag, vflag); break;
     PKDDEM_CASE(0) PKDDEM_CASE(1) PKDDEM_CASE(2) PKDDEM_CASE(3)

@@ -27,7 +27,9 @@ def contact_time(en, mu, kn=KN):
     return pkdtest.contact_time(kn, en, mu)
 
 
-DECK = pkdtest.SPHERES_HEAD + """region box block -0.2 0.2 -0.2 0.2 -0.2 0.2
+# the two spheres and their contact law, then the run (apart, so that a restart file can
+# come between them)
+DECK_ATOMS = pkdtest.SPHERES_HEAD + """region box block -0.2 0.2 -0.2 0.2 -0.2 0.2
 create_box 1 box
 create_atoms 1 single {x1:.17g} 0 0
 create_atoms 1 single {x2:.17g} 0 0
@@ -36,9 +38,11 @@ set atom 2 diameter {d2:.17g} density {rho:.17g}
 velocity all set 0 0 0
 set atom 1 vx {v1:.17g}
 set atom 2 vx {v2:.17g}
-pair_style ssdem check no
-pair_coeff * * kn {kn:.17g} en {en:.17g}
-neighbor {skin:.17g} bin
+{pair}"""
+SSDEM_PAIR = """pair_style ssdem check no
+pair_coeff * * kn {kn:.17g} en {en:.17g} {extra}
+"""
+DECK_RUN = """neighbor {skin:.17g} bin
 fix 1 all nve/sphere
 timestep {h:.17g}
 variable sep equal x[2]-x[1]
@@ -53,10 +57,15 @@ print "PKD v2 $(vx[2]:%.17g)"
 print "PKD m1 $(v_m1:%.17g)"
 print "PKD m2 $(v_m2:%.17g)"
 """
+DECK = DECK_ATOMS + DECK_RUN
 
 
-def collide(name, en, r1=0.01, r2=0.01, steps_per_tau=50.0, nprocs=1):
-    """Runs one head-on collision; returns (restitution, measured duration, tau, extra info)."""
+def collide(name, en, r1=0.01, r2=0.01, steps_per_tau=50.0, nprocs=1, pair=None,
+            restart=False):
+    """Runs one head-on collision; returns (restitution, measured duration, tau, extra info).
+    pair: the pair_style and pair_coeff lines (pair_style ssdem with kn and en by default);
+    restart: the spheres and their pair style are written to a restart file, which a second
+    deck reads and runs the collision from."""
     m1, m2 = mass(r1), mass(r2)
     mu = m1 * m2 / (m1 + m2)
     tau = contact_time(en, mu)
@@ -65,8 +74,16 @@ def collide(name, en, r1=0.01, r2=0.01, steps_per_tau=50.0, nprocs=1):
     steps = int(math.ceil((gap / V0 + 2.0 * tau) / h))
     v1 = V0 * m2 / (m1 + m2)                    # zero total momentum, closing speed V0
     v2 = -V0 * m1 / (m1 + m2)
-    deck = DECK.format(x1=-(r1 + gap / 2), x2=r2 + gap / 2, d1=2 * r1, d2=2 * r2, rho=DENSITY,
-                       v1=v1, v2=v2, kn=KN, en=en, skin=0.2 * min(r1, r2), h=h, steps=steps)
+    values = dict(x1=-(r1 + gap / 2), x2=r2 + gap / 2, d1=2 * r1, d2=2 * r2, rho=DENSITY,
+                  v1=v1, v2=v2, kn=KN, en=en, skin=0.2 * min(r1, r2), h=h, steps=steps)
+    values["pair"] = pair if pair is not None else SSDEM_PAIR.format(kn=KN, en=en, extra="")
+    if restart:
+        setup = pkdtest.run(DECK_ATOMS.format(**values) + "write_restart spheres.restart\n",
+                            name + "_setup", nprocs=nprocs)
+        deck = (f"read_restart {setup.workdir / 'spheres.restart'}\ncomm_modify vel yes\n" +
+                DECK_RUN.format(**values))
+    else:
+        deck = DECK.format(**values)
     res = pkdtest.run(deck, name, nprocs=nprocs)
     # the deck's masses are the ones the physics used; the analytic tau must use them too
     m1, m2 = res["m1"], res["m2"]
@@ -171,6 +188,97 @@ def case_error_against_timestep():
     return "; ".join(notes)
 
 
+def clamped_restitution(en):
+    """The restitution of the linear spring-dashpot whose force is clamped at zero (F_N =
+    max(0, kn x + Cn dx/dt)): the force vanishes at w_d t* = pi - 2 asin(zeta), before the
+    overlap does, and the spheres part with their speed then: en exp(2 zeta asin(zeta) /
+    sqrt(1 - zeta^2)) (docs/accuracy.md, the tensile section)."""
+    zeta = pkdtest.damping_ratio(en)
+    return en * math.exp(2.0 * zeta * math.asin(zeta) / math.sqrt(1.0 - zeta * zeta))
+
+
+def case_limit_damping_as_stock_granular():
+    """pair_coeff ssdem ... limit_damping against stock LAMMPS's pair granular hooke with
+    damping coeff_restitution and its limit_damping: both clamp the same linear spring-dashpot
+    at F_N = 0, whose restitution is then the clamped oscillator's, above en (0.5503 for en
+    0.5, 0.8081 for 0.8). At h = tau/1000 ssdem gives it to 2e-6 (and en unclamped to 2e-6);
+    the stock style, whose dashpot takes the half-step velocity and counts whole steps at the
+    contact's ends, is first order: 7e-4 and 2e-4 off, as unclamped, so 2e-3 bounds it. The
+    clamp's own effect, e(limit_damping) - e(without), is the same in both to 1e-4 (en 0.5)
+    and 1.5% (en 0.8) of it: 5% bounds it. The keyword survives a restart file (the pair
+    style's coefficients are written whole)."""
+    notes = []
+    for en in (0.5, 0.8):
+        stock = ("pair_style granular\n"
+                 f"pair_coeff * * hooke {KN!r} {en!r} damping coeff_restitution "
+                 "tangential linear_nohistory 0.0 0.0{extra}\n")
+        tag = f"{en:g}".replace(".", "")
+        e_free, *_ = collide(f"limit_free_en{tag}", en, steps_per_tau=1000)
+        e_ssdem, *_ = collide(f"limit_ssdem_en{tag}", en, steps_per_tau=1000,
+                              pair=SSDEM_PAIR.format(kn=KN, en=en, extra="limit_damping"))
+        e_stock_free, *_ = collide(f"limit_stock_free_en{tag}", en, steps_per_tau=1000,
+                                   pair=stock.format(extra=""))
+        e_stock, *_ = collide(f"limit_stock_en{tag}", en, steps_per_tau=1000,
+                              pair=stock.format(extra=" limit_damping"))
+        expected = clamped_restitution(en)
+        assert expected > 1.01 * en, expected
+        pkdtest.assert_close(e_free, en, 1e-4, f"ssdem without limit_damping, en {en}")
+        pkdtest.assert_close(e_ssdem, expected, 1e-4, f"ssdem limit_damping, en {en}")
+        pkdtest.assert_close(e_stock_free, en, 2e-3, f"granular without limit_damping, en {en}")
+        pkdtest.assert_close(e_stock, e_ssdem, 2e-3, f"granular vs ssdem limit_damping, en {en}")
+        pkdtest.assert_close(e_stock - e_stock_free, e_ssdem - e_free, 0.05,
+                             f"the clamp's effect on the restitution, granular vs ssdem, en {en}")
+        notes.append(f"en {en}: ssdem {e_ssdem:.5f}, granular {e_stock:.5f}, clamped "
+                     f"oscillator {expected:.5f} (unclamped {e_free:.5f}, {e_stock_free:.5f})")
+    # through a restart file, at S12's h = tau/50: the same rebound to round-off, the
+    # clamped one and not the free one
+    e_direct, *_ = collide("limit_direct", 0.5,
+                           pair=SSDEM_PAIR.format(kn=KN, en=0.5, extra="limit_damping"))
+    e_restart, *_ = collide("limit_restart", 0.5, restart=True,
+                            pair=SSDEM_PAIR.format(kn=KN, en=0.5, extra="limit_damping"))
+    assert abs(e_restart - e_direct) <= 1e-12 * e_direct, (e_restart, e_direct)
+    assert e_direct > 0.54, e_direct
+    notes.append(f"through a restart file {e_restart:.6f} = {e_direct:.6f}")
+    return "; ".join(notes)
+
+
+WALL = pkdtest.SPHERES_HEAD + """region box block -0.1 0.1 -0.1 0.1 0 0.2
+create_box 1 box
+create_atoms 1 single 0 0 {z0:.17g}
+set atom 1 diameter {d:.17g} density {rho:.17g}
+velocity all set 0 0 {vz:.17g}
+pair_style ssdem check no
+pair_coeff * * kn {kn:.17g} en 1.0
+fix floor all wall/pkd plane origin 0 0 0 orient 0 0 1 en {en:.17g}{extra}
+fix 1 all nve/sphere
+timestep {h:.17g}
+run {steps}
+print "PKD vz $(vz[1]:%.17g)"
+"""
+
+
+def case_limit_damping_on_a_wall():
+    """A sphere onto a fix wall/pkd plane whose own en is 0.5 (the particle type's is 1): the
+    wall's limit_damping keyword clamps its normal force, so the rebound is the clamped
+    oscillator's 0.5503 of the impact speed (mu = m), and without it en, both to 1e-4 at
+    h = tau/1000."""
+    en, r, v0 = 0.5, 0.01, 0.2
+    m = mass(r)
+    tau = contact_time(en, m)
+    h = tau / 1000
+    gap = 0.1 * r
+    steps = int(math.ceil((gap / v0 + 2.0 * tau) / h))
+    out = {}
+    for extra in ("", " limit_damping"):
+        deck = WALL.format(z0=r + gap, d=2 * r, rho=DENSITY, vz=-v0, kn=KN, en=en, extra=extra,
+                           h=h, steps=steps)
+        out[extra] = pkdtest.run(deck, "collision_wall" + extra.replace(" ", "_"))["vz"] / v0
+    pkdtest.assert_close(out[""], en, 1e-4, "wall without limit_damping")
+    pkdtest.assert_close(out[" limit_damping"], clamped_restitution(en), 1e-4,
+                         "wall with limit_damping")
+    return f"rebound {out[''] :.5f} without, {out[' limit_damping']:.5f} with limit_damping"
+
+
 RIGID = """\
 units lj
 atom_style sphere
@@ -221,5 +329,6 @@ def case_rigid_body_collides_with_its_mass():
 
 if __name__ == "__main__":
     pkdtest.main([case_en_050, case_en_080, case_en_095, case_unequal_spheres,
-                  case_rigid_body_collides_with_its_mass,
+                  case_rigid_body_collides_with_its_mass, case_limit_damping_as_stock_granular,
+                  case_limit_damping_on_a_wall,
                   case_unequal_spheres_two_ranks, case_error_against_timestep])

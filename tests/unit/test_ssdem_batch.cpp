@@ -56,12 +56,16 @@ struct Scene {
 // Beads of about 1 mm overlapping by up to 3% of a radius, with a third of the contacts new
 // (empty history) and the rest carrying a spring stretched to various fractions of the
 // Coulomb limit, normals a little turned since the last step, and ages either side of tau.
+// One contact in five barely overlaps, where the dashpot of a parting pair outweighs the
+// spring (F_N < 0 without limit_damping). The first type pair has limit_damping, the second
+// not: with two types, the clamped variants see both in one batch.
 Scene make_scene(int contacts, bool several_types, unsigned seed)
 {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Scene s;
   s.table = {params(100, 0.8, 0.6, 0.5, 0.05, 0.05), params(300, 0.5, 0.9, 0.3, 0.1, 0.02)};
+  s.table[0].fn_min = 0.0;    // limit_damping
   s.count = 2 * contacts;
   for (int i = 0; i < s.count; i++) {
     const double r = 5e-4 * (1.0 + 0.05 * u(rng));
@@ -70,7 +74,8 @@ Scene make_scene(int contacts, bool several_types, unsigned seed)
       const Vec3 other = Vec3::load(&s.x[3 * (i - 1)]);
       Vec3 dir{u(rng), u(rng), u(rng)};
       dir = (1.0 / norm(dir)) * dir;
-      x = other + (s.radius[i - 1] + r - 1.5e-5 * (1.0 + u(rng))) * dir;
+      const double depth = (i / 2) % 5 == 4 ? 1e-9 : 1.5e-5;
+      x = other + (s.radius[i - 1] + r - depth * (1.0 + u(rng))) * dir;
     }
     for (double c : {x.x, x.y, x.z}) s.x.push_back(c);
     for (int k = 0; k < 3; k++) {
@@ -172,7 +177,7 @@ TEST(SsdemBatch, EveryBuildAndVariantEqualsTheScalarLawBitForBit)
   for (const std::string &build : builds) {
     ASSERT_TRUE(use_ssdem_batch_build(build));
     EXPECT_EQ(build, ssdem_batch_build());
-    for (int index = 0; index < 16; index++) {
+    for (int index = 0; index < SsdemTerms::kVariants; index++) {
       for (bool update : {true, false}) {
         SCOPED_TRACE(build + ", terms " + std::to_string(index) + (update ? "" : ", setup"));
         check_against_scalar(one_type, index, update);
@@ -204,6 +209,30 @@ TEST(SsdemBatch, SceneCoversSlidingStickingAndNewContacts)
   EXPECT_GT(fresh, 10);
   EXPECT_GT(sliding, 10);
   EXPECT_GT(sticking, 10);
+  // and the clamp acts on some: tensile without it, zero with it (both types: the second's
+  // pairs, without limit_damping, stay tensile in the clamped variant)
+  SsdemTerms clamped = SsdemTerms::from_index(15);
+  clamped.limit_damping = true;
+  int tensile = 0, clamped_to_zero = 0;
+  const Scene two = make_scene(100, true, 12);
+  for (int k = 0; k < 100; k++) {
+    const int p = std::min(two.first[k], two.second[k]);
+    const int n = std::max(two.first[k], two.second[k]);
+    SsdemHistory h1 = two.slots[k], h2 = two.slots[k];
+    SsdemContact free_law, with_clamp;
+    ASSERT_TRUE(ssdem_contact_dynamic(SsdemTerms::from_index(15), two.table[two.param[k]],
+                                      two.sphere(p), two.sphere(n), h1, 5e-6, true, free_law));
+    ASSERT_TRUE(ssdem_contact_dynamic(clamped, two.table[two.param[k]], two.sphere(p),
+                                      two.sphere(n), h2, 5e-6, true, with_clamp));
+    if (free_law.normal_force < 0.0) {
+      tensile++;
+      if (with_clamp.normal_force == 0.0) clamped_to_zero++;
+      EXPECT_EQ(with_clamp.normal_force, two.param[k] == 0 ? 0.0 : free_law.normal_force) << k;
+    }
+  }
+  EXPECT_GT(tensile, 4);
+  EXPECT_GT(clamped_to_zero, 2);
+  EXPECT_LT(clamped_to_zero, tensile);
 }
 
 /* ----------------------------------------------------------------------

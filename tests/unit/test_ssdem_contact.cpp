@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
 #include <utility>
+#include <vector>
 
 using namespace pkddem;
 using namespace pkddem::testing;
@@ -185,36 +187,43 @@ TEST(SsdemContact, VariantsWithoutATermEqualTheTermAtZero)
 
 // Integrates a head-on collision with the kernel and velocity Verlet (LAMMPS's scheme, with
 // the dashpot fed predicted velocities as pair_style ssdem does): returns the restitution and
-// the contact duration in units of the analytic tau.
+// the contact duration in units of the analytic tau; with limit_damping, the normal force
+// clamped at zero; normal_forces, if given, receives F_N at each step of the contact.
 static void collide(double en, double steps_per_tau, double &restitution, double &duration,
-                    double gap = 1e-5)
+                    double gap = 1e-5, bool limit_damping = false,
+                    std::vector<double> *normal_forces = nullptr)
 {
   const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5;
   const double mu = 0.5 * m;
   const double tau = contact_time(kn, en, mu);
   const double dt = tau / steps_per_tau;
-  const auto prm = params(kn, en);
+  auto prm = params(kn, en);
+  if (limit_damping) prm.fn_min = 0.0;
   SsdemTerms t;
   t.damping = true;
+  t.limit_damping = limit_damping;
   double x1 = -r - 0.5 * gap, x2 = r + 0.5 * gap, v1 = v0, v2 = -v0, f1 = 0;
   SsdemHistory h;
+  bool touching = false;
   auto force = [&]() {
     // S12's prediction of the velocities at the force's time: v(t+h) ~ v(t+h/2) + h/2 a(t)
     auto p = sphere({x1, 0, 0}, r, m, {v1, 0, 0}), n = sphere({x2, 0, 0}, r, m, {v2, 0, 0});
     p.v_pred.x = v1 + 0.5 * dt * f1 / m;
     n.v_pred.x = v2 - 0.5 * dt * f1 / m;
     SsdemContact c;
-    if (ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c)) return c.force.x;
-    return 0.0;
+    touching = ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c);
+    if (!touching) return 0.0;
+    if (normal_forces) normal_forces->push_back(c.normal_force);
+    return c.force.x;
   };
   int contact_steps = 0;
-  for (int step = 0; step < 100000 && !(contact_steps > 0 && f1 == 0.0); step++) {
+  for (int step = 0; step < 1000000 && !(contact_steps > 0 && !touching); step++) {
     v1 += 0.5 * dt * f1 / m;
     v2 -= 0.5 * dt * f1 / m;
     x1 += dt * v1;
     x2 += dt * v2;
     f1 = force();
-    if (f1 != 0.0) contact_steps++;
+    if (touching) contact_steps++;
     v1 += 0.5 * dt * f1 / m;
     v2 -= 0.5 * dt * f1 / m;
   }
@@ -262,6 +271,105 @@ TEST(SsdemContact, RestitutionDoesNotDependOnWhereInAStepTheContactStarts)
   }
   EXPECT_LT((hi - lo) / en, 0.002);
   EXPECT_NEAR(0.5 * (hi + lo), en, 0.003 * en);
+}
+
+// The damped linear oscillator (unit natural frequency, damping ratio zeta) closes at x = 0
+// with speed v0: x = v0/wd exp(-zeta t) sin(wd t). Its force kn x + C_n dx/dt is zero at
+// wd t* = pi - 2 asin(zeta) and tensile from there to the parting at wd t = pi, where it is
+// C_n u_n (u_n = -en v0: the most negative value, since the force still falls there for
+// zeta < 1/2). Clamped at zero, the spheres fly apart from t* with the speed they have then,
+// v0 exp(-zeta t*): the restitution is en exp(2 zeta asin(zeta) / sqrt(1 - zeta^2)).
+static double clamped_restitution(double en)
+{
+  const double zeta = damping_ratio(en);
+  return en * std::exp(2.0 * zeta * std::asin(zeta) / std::sqrt(1.0 - zeta * zeta));
+}
+
+TEST(SsdemContact, WithoutLimitDampingTheNormalForceTurnsTensileBeforeParting)
+{
+  // At h = tau/20000 the sampled contact is the analytic one: the force before the last step
+  // is C_n u_n at parting to 1% (kn x there is below 0.5% of it), and the force is tensile
+  // for the last 2 asin(zeta)/pi of the contact (13.8% at en 0.5, 4.5% at 0.8, 1.0% at 0.95)
+  // to a few steps. The last step's force is the dashpot's times its weight, the fraction of
+  // its kick in contact, which reaches 1.5 there (core/ssdem_contact.h): so the most negative
+  // force a step applies lies between C_n u_n and 1.5 C_n u_n.
+  for (double en : {0.5, 0.8, 0.95}) {
+    std::vector<double> fn;
+    double e, d;
+    collide(en, 20000, e, d, 1e-5, false, &fn);
+    ASSERT_GT(fn.size(), 10000u);
+    const double mu = 0.005, kn = 1e4, v0 = 0.5;
+    const double cn = 2.0 * damping_ratio(en) * std::sqrt(kn * mu);
+    const double at_parting = -cn * en * 2.0 * v0;
+    const double before_last = *std::min_element(fn.begin(), fn.end() - 1);
+    EXPECT_NEAR(before_last, at_parting, 0.01 * std::fabs(at_parting)) << en;
+    EXPECT_EQ(before_last, fn[fn.size() - 2]) << en;    // still falling at parting
+    EXPECT_LE(fn.back(), 0.0) << en;
+    EXPECT_GE(fn.back(), 1.5 * 1.01 * at_parting) << en;
+    const double negative =
+        static_cast<double>(std::count_if(fn.begin(), fn.end(), [](double f) { return f < 0; }));
+    EXPECT_NEAR(negative / fn.size(), 2.0 * std::asin(damping_ratio(en)) / M_PI, 0.001) << en;
+    EXPECT_NEAR(e, en, 0.001 * en) << en;
+  }
+}
+
+TEST(SsdemContact, LimitDampingKeepsTheNormalForceRepulsiveAndRaisesTheRestitution)
+{
+  // with the clamp the restitution is the clamped oscillator's, above en (0.5503 for 0.5,
+  // 0.8081 for 0.8, 0.9505 for 0.95), to the integrator's error: 1% at S12's h = tau/50,
+  // 0.1% at tau/2000
+  for (double steps : {50.0, 2000.0}) {
+    for (double en : {0.5, 0.8, 0.95}) {
+      std::vector<double> fn;
+      double e, d;
+      collide(en, steps, e, d, 1e-5, true, &fn);
+      ASSERT_FALSE(fn.empty());
+      EXPECT_GE(*std::min_element(fn.begin(), fn.end()), 0.0) << en << " tau/" << steps;
+      const double expected = clamped_restitution(en);
+      EXPECT_GT(expected, en);
+      EXPECT_NEAR(e, expected, (steps == 50.0 ? 0.01 : 0.001) * expected)
+          << en << " tau/" << steps;
+      // and the clamp acts: at tau/50 the unclamped law gives en, well apart for en <= 0.8
+      double e_free, d_free;
+      collide(en, steps, e_free, d_free);
+      if (en <= 0.8) {
+        EXPECT_GT(e - e_free, 0.5 * (expected - en)) << en << " tau/" << steps;
+      }
+    }
+  }
+}
+
+TEST(SsdemContact, LimitDampingClampsOnlyTheTypePairsThatAskForIt)
+{
+  // a parting pair, where the dashpot outweighs the spring: F_N < 0 without the clamp; the
+  // clamped variant with the pair's fn_min = -inf (no limit_damping) gives the same bits,
+  // with fn_min = 0 zero normal force, and friction then has no Coulomb limit to act with
+  SsdemTerms free_terms, clamped_terms;
+  free_terms.damping = free_terms.friction = true;
+  clamped_terms = free_terms;
+  clamped_terms.limit_damping = true;
+  ASSERT_EQ(clamped_terms.index(), free_terms.index() | 16);
+  const auto p = sphere({0, 0, 0}, 1.0, 1.0), n = sphere({1.9999, 0, 0}, 1.0, 1.0, {0.5, 5.0, 0});
+  auto prm = params(1e4, 0.5, 0.5, 0.5);
+  SsdemHistory h1, h2, h3;
+  SsdemContact free_law, unclamped_pair, clamped_pair;
+  ASSERT_TRUE(ssdem_contact_dynamic(free_terms, prm, p, n, h1, 1e-4, true, free_law));
+  ASSERT_TRUE(ssdem_contact_dynamic(clamped_terms, prm, p, n, h2, 1e-4, true, unclamped_pair));
+  prm.fn_min = 0.0;
+  ASSERT_TRUE(ssdem_contact_dynamic(clamped_terms, prm, p, n, h3, 1e-4, true, clamped_pair));
+  ASSERT_LT(free_law.normal_force, 0.0);
+  EXPECT_EQ(unclamped_pair.normal_force, free_law.normal_force);
+  EXPECT_EQ(unclamped_pair.force.x, free_law.force.x);
+  EXPECT_EQ(unclamped_pair.force.y, free_law.force.y);
+  // unclamped, friction acts with |F_N| (the tangential dashpot alone is over the limit)
+  EXPECT_NEAR(norm(free_law.tangential_force), 0.5 * std::fabs(free_law.normal_force), 1e-12);
+  EXPECT_EQ(clamped_pair.normal_force, 0.0);
+  EXPECT_EQ(norm(clamped_pair.force), 0.0);
+  // without damping the force is never attractive: the clamp is no variant of its own
+  SsdemTerms elastic;
+  elastic.limit_damping = true;
+  EXPECT_EQ(elastic.index(), 0);
+  EXPECT_FALSE(SsdemTerms::from_index(16).limit_damping);
 }
 
 TEST(SsdemContact, AnEvaluationWithoutUpdateRepeatsASlidingForce)

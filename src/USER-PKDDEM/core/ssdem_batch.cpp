@@ -36,7 +36,7 @@ namespace {
 static_assert(sizeof(SsdemHistory) == SsdemHistory::size * sizeof(double) &&
                   std::is_standard_layout_v<SsdemHistory>,
               "SsdemHistory must be its doubles, in order");
-constexpr int kParamsSize = 9;
+constexpr int kParamsSize = 10;
 static_assert(sizeof(SsdemParams) == kParamsSize * sizeof(double) &&
                   std::is_standard_layout_v<SsdemParams>,
               "SsdemParams must be its doubles, in order");
@@ -54,6 +54,7 @@ PKDDEM_HOT_INLINE SsdemParams params_at(const double *table, int index)
   c.mus = table[o + 6];
   c.mur = table[o + 7];
   c.mut = table[o + 8];
+  c.fn_min = table[o + 9];
   return c;
 }
 
@@ -70,7 +71,7 @@ struct UniformParams {
   PKDDEM_HOT_INLINE const SsdemParams &operator()(int) const { return c; }
 };
 
-template <bool D, bool F, bool R, bool T, bool Update, class Params>
+template <bool D, bool F, bool R, bool T, bool L, bool Update, class Params>
 void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params params_of,
                 const SsdemHistory *history, double dt)
 {
@@ -98,7 +99,7 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
       f.reduced_mass = 0.0;    // (unused: the history has the root)
     }
     SsdemContact out;
-    ssdem_law<D, F, R, T>(params_of(k), f, h, dt, Update, out);
+    ssdem_law<D, F, R, T, L>(params_of(k), f, h, dt, Update, out);
     if constexpr (kHistory) b.set_history(k, h);
     set_lane(b.force, k, select(swap, -out.force, out.force));
     set_lane(b.torque_first, k, select(swap, out.torque_n, out.torque_p));
@@ -122,7 +123,7 @@ PKDDEM_SCALAR_LOOP void start_masses(SsdemBatch &b, const SsdemSphereArrays &a,
   }
 }
 
-template <bool D, bool F, bool R, bool T, bool Update>
+template <bool D, bool F, bool R, bool T, bool L, bool Update>
 void eval_batch(SsdemBatch &b, const SsdemSphereArrays &spheres, const SsdemParams *params,
                 const SsdemHistory *history, double dt)
 {
@@ -131,27 +132,35 @@ void eval_batch(SsdemBatch &b, const SsdemSphereArrays &spheres, const SsdemPara
   for (int k = 1; k < b.size; k++) uniform &= b.param[k] == b.param[0];
   // (a run's setup, Update = false, is rare: one loop serves every batch)
   if (Update && uniform)
-    eval_lanes<D, F, R, T, Update>(b, spheres, UniformParams{params[b.param[0]]}, history, dt);
+    eval_lanes<D, F, R, T, L, Update>(b, spheres, UniformParams{params[b.param[0]]}, history,
+                                      dt);
   else
-    eval_lanes<D, F, R, T, Update>(
+    eval_lanes<D, F, R, T, L, Update>(
         b, spheres, TableParams{reinterpret_cast<const double *>(params), b.param}, history, dt);
 }
 
 using EvalFn = void (*)(SsdemBatch &, const SsdemSphereArrays &, const SsdemParams *,
                         const SsdemHistory *, double);
 
+// terms.index(), and 32 for update_history; the clamp (L, 16) counts only with damping
+// (index() never sets it alone: those entries repeat the unclamped variants, unused)
+constexpr int kUpdate = SsdemTerms::kVariants;
+
 template <int I> constexpr EvalFn variant()
 {
-  constexpr bool D = I & 1, F = I & 2, R = I & 4, T = I & 8, Update = I & 16;
-  return &eval_batch<D, F, R, T, Update>;
+  constexpr bool D = I & 1, F = I & 2, R = I & 4, T = I & 8, L = D && (I & 16),
+                 Update = I & kUpdate;
+  return &eval_batch<D, F, R, T, L, Update>;
 }
 
-template <int... I> constexpr std::array<EvalFn, 32> table(std::integer_sequence<int, I...>)
+template <int... I>
+constexpr std::array<EvalFn, 2 * kUpdate> table(std::integer_sequence<int, I...>)
 {
   return {variant<I>()...};
 }
 
-constexpr std::array<EvalFn, 32> kVariants = table(std::make_integer_sequence<int, 32>{});
+constexpr std::array<EvalFn, 2 * kUpdate> kVariants =
+    table(std::make_integer_sequence<int, 2 * kUpdate>{});
 
 
 /* ----------------------------------------------------------------------
@@ -346,7 +355,7 @@ void PKDDEM_BATCH_EVAL(const SsdemTerms &terms, SsdemBatch &batch,
                        const SsdemSphereArrays &spheres, const SsdemParams *params,
                        const SsdemHistory *history, double dt, bool update_history)
 {
-  kVariants[terms.index() | (update_history ? 16 : 0)](batch, spheres, params, history, dt);
+  kVariants[terms.index() | (update_history ? kUpdate : 0)](batch, spheres, params, history, dt);
 }
 
 }    // namespace pkddem

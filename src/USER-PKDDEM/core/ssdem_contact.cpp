@@ -13,31 +13,37 @@ using WallContactFn = void (*)(const SsdemParams &, const SsdemSphere &, const V
                                const Vec3 &, const Vec3 &, SsdemHistory &, double, bool,
                                SsdemContact &);
 
+constexpr int kCount = SsdemTerms::kVariants;
+
+// (index() sets the clamp's bit only with damping: the other indices are never used)
 template <int Index> constexpr ContactFn variant()
 {
-  return &ssdem_contact<(Index & 1) != 0, (Index & 2) != 0, (Index & 4) != 0, (Index & 8) != 0>;
+  return &ssdem_contact<(Index & 1) != 0, (Index & 2) != 0, (Index & 4) != 0, (Index & 8) != 0,
+                        (Index & 17) == 17>;
 }
 
 template <int Index> constexpr WallContactFn wall_variant()
 {
   return &ssdem_wall_contact<(Index & 1) != 0, (Index & 2) != 0, (Index & 4) != 0,
-                             (Index & 8) != 0>;
+                             (Index & 8) != 0, (Index & 17) == 17>;
 }
 
-template <int... I> constexpr std::array<ContactFn, 16> table(std::integer_sequence<int, I...>)
+template <int... I>
+constexpr std::array<ContactFn, kCount> table(std::integer_sequence<int, I...>)
 {
   return {variant<I>()...};
 }
 
 template <int... I>
-constexpr std::array<WallContactFn, 16> wall_table(std::integer_sequence<int, I...>)
+constexpr std::array<WallContactFn, kCount> wall_table(std::integer_sequence<int, I...>)
 {
   return {wall_variant<I>()...};
 }
 
-constexpr std::array<ContactFn, 16> kVariants = table(std::make_integer_sequence<int, 16>{});
-constexpr std::array<WallContactFn, 16> kWallVariants =
-    wall_table(std::make_integer_sequence<int, 16>{});
+constexpr std::array<ContactFn, kCount> kVariants =
+    table(std::make_integer_sequence<int, kCount>{});
+constexpr std::array<WallContactFn, kCount> kWallVariants =
+    wall_table(std::make_integer_sequence<int, kCount>{});
 }    // namespace
 
 bool ssdem_contact_dynamic(const SsdemTerms &terms, const SsdemParams &c, const SsdemSphere &p,

@@ -6,6 +6,7 @@
 #include "vec3.h"
 
 #include <cmath>
+#include <limits>
 
 namespace pkddem {
 
@@ -18,6 +19,10 @@ struct SsdemMaterial {
   double mus = 0.0;    // static friction coefficient
   double mur = 0.0;    // rolling friction coefficient
   double mut = 0.0;    // twisting friction coefficient
+  // the normal force is kept from turning attractive, F_N = max(0, F_N), as LAMMPS's pair
+  // granular limit_damping: off, the dashpot pulls the surfaces together just before they part
+  // when en < 1 (S12's law, and pkdgrav's)
+  bool limit_damping = false;
 };
 
 // Damping ratio zeta of a linear spring-dashpot whose restitution is e: C = 2 zeta sqrt(k mu).
@@ -44,13 +49,17 @@ struct SsdemParams {
   double cn_factor = 0.0, ct_factor = 0.0, tau_factor = 0.0;
   double kt_inv = 0.0;    // 1/kt, or 0 for kt = 0 (no spring to keep)
   double mus = 0.0, mur = 0.0, mut = 0.0;
+  // the least normal force: 0 with limit_damping, else -inf (a clamp that never acts, read
+  // only by the kernel variants with LimitDamping, where some type pair has it)
+  double fn_min = -std::numeric_limits<double>::infinity();
 
   SsdemParams() = default;
   explicit SsdemParams(const SsdemMaterial &m) :
       kn(m.kn), kt(m.kt), cn_factor(2.0 * damping_ratio(m.en) * std::sqrt(m.kn)),
       ct_factor(2.0 * damping_ratio(m.et) * std::sqrt(m.kt)),
       tau_factor(contact_time(m.kn, m.en, 1.0)), kt_inv(m.kt > 0.0 ? 1.0 / m.kt : 0.0),
-      mus(m.mus), mur(m.mur), mut(m.mut)
+      mus(m.mus), mur(m.mur), mut(m.mut),
+      fn_min(m.limit_damping ? 0.0 : -std::numeric_limits<double>::infinity())
   {
   }
 };
@@ -62,8 +71,13 @@ struct SsdemTerms {
   bool friction = false;     // mus > 0: tangential spring, dashpot and Coulomb limit
   bool rolling = false;      // mur > 0
   bool twisting = false;     // mut > 0
+  bool limit_damping = false;    // limit_damping and en < 1: the normal force clamped at 0
   bool history() const { return friction || rolling || twisting; }
-  int index() const { return damping | friction << 1 | rolling << 2 | twisting << 3; }
+  // (limit_damping counts only with damping: without a dashpot the force is never attractive)
+  int index() const
+  {
+    return damping | friction << 1 | rolling << 2 | twisting << 3 | (damping & limit_damping) << 4;
+  }
   static SsdemTerms from_index(int index)    // the inverse of index()
   {
     SsdemTerms t;
@@ -71,8 +85,10 @@ struct SsdemTerms {
     t.friction = index & 2;
     t.rolling = index & 4;
     t.twisting = index & 8;
+    t.limit_damping = (index & 16) && t.damping;
     return t;
   }
+  static constexpr int kVariants = 32;    // index() < kVariants
 };
 
 // v, omega: the leapfrog's half-step velocities, which advance the tangential spring.
@@ -153,8 +169,9 @@ struct SsdemFrame {
   double contact_radius_sq;  // of the circle of contact
 };
 
-// The law of S12 on a frame: forces and torques, and the history advanced.
-template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+// The law of S12 on a frame: forces and torques, and the history advanced. LimitDamping (with
+// Damping only): the normal force is clamped at each type pair's fn_min.
+template <bool Damping, bool Friction, bool Rolling, bool Twisting, bool LimitDamping = false>
 PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, SsdemHistory &history,
                                  double dt, bool update_history, SsdemContact &out)
 {
@@ -191,6 +208,10 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
 
   double fn = c.kn * overlap;
   if constexpr (Damping) fn -= dashpot_weight * c.cn_factor * sqrt_mu * un_pred;
+  // Without the clamp the dashpot turns the force attractive near the contact's end (for the
+  // last 2 asin(zeta)/pi of it, down to C_n u_n at parting: docs/accuracy.md), and friction,
+  // rolling and twisting then act with |F_N|, as in pkdgrav; with it, with F_N = max(0, F_N).
+  if constexpr (Damping && LimitDamping) fn = select(fn < c.fn_min, c.fn_min, fn);
   const double fn_abs = std::fabs(fn);
 
   Vec3 ft{};
@@ -315,7 +336,7 @@ PKDDEM_HOT_INLINE SsdemFrame sphere_frame(const SsdemSphere &p, const SsdemSpher
 // particle of the pair every step, since `history` is kept in p's frame). Returns false, leaving
 // `out` untouched, when the spheres do not overlap. update_history = false evaluates without
 // advancing the spring or the age (LAMMPS's setup and single()).
-template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+template <bool Damping, bool Friction, bool Rolling, bool Twisting, bool LimitDamping = false>
 PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
                                      const SsdemSphere &n, SsdemHistory &history, double dt,
                                      bool update_history, SsdemContact &out)
@@ -325,7 +346,8 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
   const double radsum = p.radius + n.radius;
   if (rsq >= radsum * radsum) return false;
   const SsdemFrame f = sphere_frame<Damping, Friction, Rolling, Twisting>(p, n, rho, rsq, history);
-  ssdem_law<Damping, Friction, Rolling, Twisting>(c, f, history, dt, update_history, out);
+  ssdem_law<Damping, Friction, Rolling, Twisting, LimitDamping>(c, f, history, dt,
+                                                               update_history, out);
   return true;
 }
 
@@ -335,7 +357,7 @@ PKDDEM_HOT_INLINE bool ssdem_contact(const SsdemParams &c, const SsdemSphere &p,
 // and torques are on p (on the wall: -force, torque_n). The lever arm to the contact point is
 // the distance from p's centre to it; rolling friction's arm is p's radius (the reduced radius
 // of a sphere and a flat surface).
-template <bool Damping, bool Friction, bool Rolling, bool Twisting>
+template <bool Damping, bool Friction, bool Rolling, bool Twisting, bool LimitDamping = false>
 PKDDEM_HOT_INLINE void ssdem_wall_contact(const SsdemParams &c, const SsdemSphere &p,
                                           const Vec3 &normal_to_sphere, double overlap,
                                           const Vec3 &wall_velocity, const Vec3 &wall_spin,
@@ -366,7 +388,8 @@ PKDDEM_HOT_INLINE void ssdem_wall_contact(const SsdemParams &c, const SsdemSpher
     f.twist_spin = dot(wall_spin - p.omega_pred, f.normal);
     f.contact_radius_sq = p.radius * p.radius - f.lever_p * f.lever_p;
   }
-  ssdem_law<Damping, Friction, Rolling, Twisting>(c, f, history, dt, update_history, out);
+  ssdem_law<Damping, Friction, Rolling, Twisting, LimitDamping>(c, f, history, dt,
+                                                               update_history, out);
 }
 
 // The same law with the terms chosen at run time (tests, single(), rarely-called paths).

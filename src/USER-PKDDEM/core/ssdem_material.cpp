@@ -11,6 +11,7 @@ namespace pkddem {
 
 namespace {
 const char *const kKeywords[] = {"kn", "kt", "en", "et", "mus", "mur", "mut"};
+constexpr unsigned kLimitDampingBit = sizeof(kKeywords) / sizeof(kKeywords[0]);
 
 std::string format_value(double v)
 {
@@ -59,6 +60,12 @@ std::string SsdemMaterialSpec::set(const std::string &key, double value)
   return "";
 }
 
+void SsdemMaterialSpec::set_limit_damping()
+{
+  m.limit_damping = true;
+  given |= 1u << kLimitDampingBit;
+}
+
 std::string SsdemMaterialSpec::finish()
 {
   if (!has_kn) return "kn is required";
@@ -73,6 +80,7 @@ void SsdemMaterialSpec::apply_given(SsdemMaterial &base) const
   for (unsigned k = 0; k < 7; k++)
     if (given & (1u << k)) *fields[k] = values[k];
   if (has_kn && !has_kt) base.kt = 2.0 / 7.0 * m.kn;
+  if (given & (1u << kLimitDampingBit)) base.limit_damping = true;
 }
 
 SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b)
@@ -86,6 +94,7 @@ SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b)
   m.mus = geom(a.mus, b.mus);
   m.mur = geom(a.mur, b.mur);
   m.mut = geom(a.mut, b.mut);
+  m.limit_damping = a.limit_damping || b.limit_damping;
   return m;
 }
 

@@ -22,17 +22,20 @@ struct SsdemMaterialSpec {
   bool is_keyword(const std::string &key) const;
   // Sets one value after checking its range; returns "" or what is wrong.
   std::string set(const std::string &key, double value);
+  // limit_damping (a flag, no value): the normal force clamped at zero
+  void set_limit_damping();
   // Applies the defaults (kt = 2/7 kn); returns "" or what is missing.
   std::string finish();
   // Overrides `base` with the values that were given (a wall's own material over a particle
-  // type's); kn given without kt takes kt = 2/7 kn.
+  // type's); kn given without kt takes kt = 2/7 kn; limit_damping given turns it on.
   void apply_given(SsdemMaterial &base) const;
 
  private:
-  unsigned given = 0;    // one bit per keyword of kKeywords
+  unsigned given = 0;    // one bit per keyword of kKeywords, then one for limit_damping
 };
 
-// Geometric-mean mixing of two finished materials, for type pairs I != J not given.
+// Geometric-mean mixing of two finished materials, for type pairs I != J not given;
+// limit_damping if either has it (as LAMMPS's pair granular mixes it).
 SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b);
 
 struct SsdemMaterialFile {

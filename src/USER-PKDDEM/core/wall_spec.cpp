@@ -89,7 +89,8 @@ const std::vector<WallKeyword> &wall_keywords()
       {"k_n", 1, K::Material, "kn"},       {"k_t", 1, K::Material, "kt"},
       {"epsn", 1, K::Material, "en"},      {"epst", 1, K::Material, "et"},
       {"mu_s", 1, K::Material, "mus"},     {"mu_r", 1, K::Material, "mur"},
-      {"mu_t", 1, K::Material, "mut"},     {"transparency", 1, K::Display, ""},
+      {"mu_t", 1, K::Material, "mut"},     {"limit_damping", 0, K::Material, "limit_damping"},
+      {"transparency", 1, K::Display, ""},
       {"color", 1, K::Display, ""}};
   return keywords;
 }
@@ -145,7 +146,9 @@ std::string parse_wall_words(const std::vector<std::string> &words, WallSpec &ou
     WallGeometry &g = out.geometry;
     WallMotion &m = out.motion;
     const Vec3 vec{v[0], v[1], v[2]};
-    if (entry->kind == WallKeywordKind::Material) {
+    if (entry->kind == WallKeywordKind::Material && entry->values == 0) {
+      out.material.set_limit_damping();    // (the one flag among them)
+    } else if (entry->kind == WallKeywordKind::Material) {
       problem = out.material.set(entry->material, v[0]);
       if (!problem.empty()) return key + ": " + problem;
     } else if (key == "origin") g.origin = vec;

@@ -33,7 +33,8 @@ struct WallSpec {
 
 // The words of a wall: one table, from which parse_wall accepts them and its unknown-keyword
 // error lists them. `values` numbers follow each; a Material keyword sets the pair_coeff
-// ssdem value `material` (pkdgrav's k_n k_t epsn epst mu_s mu_r mu_t are aliases of kn ...);
+// ssdem value `material` (pkdgrav's k_n k_t epsn epst mu_s mu_r mu_t are aliases of kn ...;
+// limit_damping, with no value, is pair_coeff ssdem's flag);
 // Display keywords (transparency, color) are pkdgrav's rendering hints, read and unused.
 enum class WallKeywordKind { Geometry, Motion, Material, Display };
 struct WallKeyword {
