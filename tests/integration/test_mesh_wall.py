@@ -132,6 +132,30 @@ def case_slide_across_edges_is_the_planes():
     return "; ".join(notes)
 
 
+def case_oblique_impact_across_the_diagonal():
+    """An oblique impact (0.25 m/s along x, 0.3 m/s down, mu_s 1: the contact sticks, its
+    tangential spring loads and unloads) whose contact point crosses the square's diagonal half
+    way through the contact: the rebound (velocity and spin) is the plane's, so the spring went
+    on from one facet's contact to the other's."""
+    runs = {}
+    for kind, w in (("mesh", square()), ("plane", PLANE)):
+        runs[kind] = wp.one_sphere(f"mesh_oblique_{kind}", w, (-1.13e-3, 0.0, 1.1 * R),
+                                   vel=(0.25, 0, -0.3), mus=1.0, duration=0.012)
+    m, p = runs["mesh"], runs["plane"]
+    touching = m["nc"] > 0
+    assert m["nc"].max() == 1 and m["nc"][-1] == 0, "not one contact, or still touching"
+    x_first, x_last = m["x"][touching][0, 0], m["x"][touching][-1, 0]
+    assert x_first < -1.5e-4 and x_last > 1.5e-4, \
+        f"the contact did not cross the diagonal well inside: x {x_first:.3g} to {x_last:.3g}"
+    dv = float(np.max(np.abs(m["v"][-1] - p["v"][-1])))
+    dw = float(np.max(np.abs(m["w"][-1] - p["w"][-1])))
+    assert dv < 1e-12 and dw < 1e-9, \
+        f"rebound differs from the plane's by {dv:.3g} m/s, {dw:.3g} rad/s"
+    return (f"contact from x = {x_first * 1e3:.2f} to {x_last * 1e3:.2f} mm; rebound v "
+            f"{m['v'][-1][0]:.6f} {m['v'][-1][2]:.6f} m/s, spin {m['w'][-1][1]:.4f} rad/s; |v - "
+            f"plane| {dv:.1e} m/s, |w - plane| {dw:.1e} rad/s")
+
+
 # --- a bed of spheres rolling across the mesh: 1 vs 2 ranks, restart ------------------------
 BED_HEAD = pkdtest.SPHERES_HEAD + "processors * 1 1\n"    # 2 ranks: split at x = 0
 BED = BED_HEAD + """region box block -0.06 0.06 -0.06 0.06 -0.02 0.08
@@ -270,5 +294,6 @@ def case_too_many_contacts_fails():
 
 if __name__ == "__main__":
     pkdtest.main([case_rest_overlap_is_the_planes, case_restitution_is_the_planes,
-                  case_slide_across_edges_is_the_planes, case_bed_ranks_and_restart,
+                  case_slide_across_edges_is_the_planes,
+                  case_oblique_impact_across_the_diagonal, case_bed_ranks_and_restart,
                   case_too_many_contacts_fails])
