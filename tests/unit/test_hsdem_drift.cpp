@@ -216,6 +216,66 @@ TEST(HsdemDrift, MergeKeepsTheLowerTagAndConserves)
   EXPECT_NEAR(norm(f[1].m * f[1].v - P0), 0.0, 1e-14);
 }
 
+// a (tag 1) and b (tag 2) merge at t = 0.2 at the origin; c comes in along x and meets the
+// merged body (R = 2^(1/3) r) at t = 0.5, though it is a candidate of neither a nor b: only the
+// pair (a, b) is given, as a margin of 0.1 around r_i + r_j would give them (every body moves
+// less than margin/2 in the drift)
+std::vector<HardSphere> survivor_case()
+{
+  return {sphere({0, -0.51, 0}, 0.5, 1.0, {0, 0.05, 0}),
+          sphere({0, 0.51, 0}, 0.5, 1.0, {0, -0.05, 0}),
+          sphere({0.5 + std::cbrt(2.0) * 0.5 + 0.5 * 0.04, 0, 0}, 0.5, 1.0, {-0.04, 0, 0})};
+}
+
+TEST(HsdemDrift, MergedBodyIsSearchedAgainstBodiesWithinItsNewReach)
+{
+  const std::vector<HardSphere> b = survivor_case();
+  // c is farther than r + r + 0.1 from a and from b at t = 0 and at the merge
+  ASSERT_GT(norm(b[2].x - b[0].x), 1.1);
+  ASSERT_GT(norm(b[2].x + 0.2 * b[2].v - (b[0].x + 0.2 * b[0].v)), 1.1);
+  HsdemDrift::Options o;
+  o.outcome = kHsdemMerge;
+  o.record = true;
+  for (double margin : {-1.0, 0.1}) {
+    o.candidate_margin = margin;
+    HsdemDrift d(o);
+    ASSERT_TRUE(d.begin(1.0, b, tags_of(3), {}, {{0, 1}}, nullptr, 0.0));
+    ASSERT_TRUE(d.run_all());
+    if (margin < 0.0) {    // inheritance only: c passes into the merged body
+      EXPECT_EQ(d.counts().merges, 1);
+      continue;
+    }
+    ASSERT_EQ(d.counts().merges, 2);
+    ASSERT_EQ(d.records().size(), 2u);
+    EXPECT_NEAR(d.records()[0].t, 0.2, 1e-15);
+    EXPECT_NEAR(d.records()[1].t, 0.5, 1e-14);
+    EXPECT_EQ(d.records()[1].tag_j, 3);
+  }
+}
+
+TEST(HsdemDrift, BodyGrownOnAnotherRankIsSearchedAgain)
+{
+  // as received from the rank that executed the merge: a takes the merged state at t = 0.2, b
+  // is killed; c (local here) is then found and met at t = 0.5
+  const std::vector<HardSphere> b = survivor_case();
+  HsdemDrift::Options o;
+  o.outcome = kHsdemMerge;
+  o.candidate_margin = 0.1;
+  HsdemDrift d(o);
+  ASSERT_TRUE(d.begin(1.0, b, tags_of(3), {1, 1, 0}, {{0, 1}}, nullptr, 0.0));
+  HardSphere a = b[0], c = b[1];
+  a.x += 0.2 * a.v;
+  c.x += 0.2 * c.v;
+  const HardSphere merged = hsdem_merge(a, c);
+  d.set_body(0, merged, 0.2);
+  d.kill_body(1);
+  HsdemEvent ev;
+  ASSERT_TRUE(d.next_event(true, ev));
+  EXPECT_NEAR(ev.t, 0.5, 1e-14);
+  EXPECT_EQ(std::min(ev.i, ev.j), 0);
+  EXPECT_EQ(std::max(ev.i, ev.j), 2);
+}
+
 TEST(HsdemDrift, MergeEscapeBouncesFastPairs)
 {
   std::vector<HardSphere> b = {sphere({0, 0, 0}, 1.0, 1.0, {1, 0, 0}),

@@ -27,8 +27,11 @@
 //
 // Merges (outcome merge, or merge/escape when hsdem_should_merge): the body with the lower tag
 // survives at its index as hsdem_merge of the two; the other is flagged dead and its events go
-// stale. The survivor inherits the dead body's candidate pairs; being larger, it may overlap a
-// neighbour, which it then meets at once if they approach (as 'repel').
+// stale. The survivor is larger and sits at the centre of mass, so it can reach bodies that were
+// candidates of neither constituent: with Options::candidate_margin >= 0 it is searched again
+// against every body within its new reach (and so is a body that set_body() makes larger, on a
+// rank that receives a merge); otherwise it inherits the dead body's candidate pairs only. It may
+// overlap a neighbour, which it then meets at once if they approach (as 'repel').
 //
 // Safeguards (pkdgrav's "many collisions in a short time"):
 //  - a pair that has just collided, with neither body changed since, is not predicted again:
@@ -109,6 +112,12 @@ class HsdemDrift {
     // Wall contact is found (wall_first_contact) to within this fraction of the radius.
     double wall_tolerance = 1e-10;
     bool record = false;    // keep an HsdemRecord of every executed collision (records())
+    // The pairs given to begin() hold every pair closer than r_i + r_j + candidate_margin,
+    // every body moving at most candidate_margin / 2 in the drift (fix hsdem: the neighbor
+    // skin). When >= 0, a body that grows is searched again against every body closer than
+    // R + r_p + candidate_margin at that moment (a grid built at the first growth of a drift:
+    // nothing is spent in a drift where nothing grows). < 0: no search (inheritance only).
+    double candidate_margin = -1.0;
   };
 
   HsdemDrift() = default;
@@ -195,6 +204,7 @@ class HsdemDrift {
   void predict_pair(int a, int b);
   void predict_wall(int i, int k);
   void predict_body(int i);
+  void search_grown(int k);    // candidate_margin >= 0: k grew, add every body within reach
   void push(const Key &key, int i, int j);
   void drift_to(int i, double t);
   HsdemRestitution wall_restitution(int k) const;
@@ -210,6 +220,11 @@ class HsdemDrift {
   std::vector<uint32_t> count_;
   std::vector<int> last_partner_, last_wall_;
   std::vector<std::vector<int>> partners_;
+  // the growth search's grid: live bodies binned at their positions when the first body of
+  // this drift grew (built then; empty until then), cells of grid_cell_ from the origin
+  std::unordered_map<uint64_t, std::vector<int>> grid_;
+  bool grid_built_ = false;
+  double grid_cell_ = 0.0, rmax_ = 0.0;    // rmax_: the largest radius, grown ones included
   const std::vector<WallSpec> *walls_ = nullptr;
   std::unordered_set<uint64_t> ignored_pairs_, ignored_walls_;    // overlap = ignore
   std::unordered_map<uint64_t, int> pair_collisions_;
