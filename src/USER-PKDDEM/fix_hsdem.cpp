@@ -70,8 +70,8 @@ const std::array<std::string, 8> KEYWORDS = {"en",      "et",       "outcome", "
 ------------------------------------------------------------------------- */
 
 FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), x_at_neighboring(nullptr), dead(nullptr), any_dead(false),
-    event_log(nullptr)
+    Fix(lmp, narg, arg), x_at_neighboring(nullptr), rmax_all(0.0), cutoff_raised(false),
+    reach_warned(false), dead(nullptr), any_dead(false), event_log(nullptr)
 {
   pkddem_cite(lmp, cite_pkddem_planetesimals);
   pkddem_cite(lmp, cite_pkddem_hsdem);
@@ -220,13 +220,18 @@ void FixHsdem::init()
 
   // Ghosts must hold every atom that can reach a local one within a drift: contact distance
   // plus both atoms' motion since the last re-neighboring (skin/2 each) and within the drift
-  // (skin/2 each). Without a pair style LAMMPS would ghost only the skin.
-  double rmax_local = 0.0, rmax = 0.0;
+  // (skin/2 each). Without a pair style LAMMPS would ghost only the skin. Merged bodies grow:
+  // follow_largest_radius raises it during the run.
+  double rmax_local = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
     if (atom->mask[i] & groupbit) rmax_local = std::max(rmax_local, atom->radius[i]);
-  MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  const double needed = 2.0 * rmax + 2.0 * neighbor->skin;
+  MPI_Allreduce(&rmax_local, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double needed = 2.0 * rmax_all + 2.0 * neighbor->skin;
   if (comm->cutghostuser < needed) comm->cutghostuser = needed;
+  cutoff_raised = false;
+  reach_warned = false;
+  // a body that grows within a drift is searched again against all it can reach
+  options.candidate_margin = neighbor->skin;
 }
 
 void FixHsdem::setup(int)
@@ -497,6 +502,7 @@ void FixHsdem::drift(double dt)
   // write back local atoms
   const auto &final_state = engine.finish();
   const auto &gone = engine.dead();
+  double shortfall = 0.0;    // of the bodies that grew here
   for (int k = 0; k < nlocal_body_count; k++) {
     const int i = atom_of_body[k];
     if (gone[k]) {
@@ -505,6 +511,7 @@ void FixHsdem::drift(double dt)
       continue;
     }
     const HardSphere &b = final_state[k];
+    if (b.r > atom->radius[i]) shortfall = std::max(shortfall, reach_shortfall(i, b.x, b.r));
     b.x.store(x[i]);
     b.v.store(v[i]);
     b.w.store(omega[i]);
@@ -513,22 +520,87 @@ void FixHsdem::drift(double dt)
   }
   if (options.record) write_log(engine, t_start);
   const auto c = engine.counts();
+  // an overlap is seen by every rank that holds both bodies (and twice across a periodic face):
+  // count it where its lower-tag body is a local atom
+  long overlaps_here = 0;
+  for (const auto &o : engine.overlaps())
+    if (o.i < nlocal_body_count) ++overlaps_here;
   const double step_counts[5] = {static_cast<double>(c.collisions),
                                  static_cast<double>(c.wall_collisions),
-                                 static_cast<double>(c.merges), static_cast<double>(c.overlaps),
+                                 static_cast<double>(c.merges), static_cast<double>(overlaps_here),
                                  static_cast<double>(c.collapse_events)};
   for (int k = 0; k < 5; k++) counts_local[k] += step_counts[k];
 
-  // re-neighbor now if the next drift could leave the skin, or atoms merged away: one
-  // collective for both (the largest reach, and 1 where an atom is to be deleted)
-  double local[2] = {0.0, any_dead ? 1.0 : 0.0}, all[2];
+  // re-neighbor now if the next drift could leave the skin, or atoms merged away; and follow
+  // the largest radius: one collective for all (the largest reach, 1 where an atom is to be
+  // deleted, the largest radius, the largest shortfall of a grown body's reach)
+  double local[4] = {0.0, any_dead ? 1.0 : 0.0, 0.0, shortfall}, all[4];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double since = pkddem::norm(Vec3::load(x[i]) - Vec3::load(x_at_neighboring[i]));
     local[0] = std::max(local[0], since + 2.0 * pkddem::norm(Vec3::load(v[i])) * dt);
+    local[2] = std::max(local[2], atom->radius[i]);
   }
-  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(local, all, 4, MPI_DOUBLE, MPI_MAX, world);
   if (all[0] > 0.5 * neighbor->skin || all[1] > 0.0) next_reneighbor = update->ntimestep;
+  follow_largest_radius(all[2], all[3]);
+}
+
+// How far the reach of local atom i, grown in this step to radius r at x, passes the atoms
+// that can see it, or 0. Anything that could have met it later in this step was, at the last
+// re-neighboring, within r + R_max + skin of x (contact, and skin/2 of motion each). Beyond a
+// face that borders another rank or a periodic image, this rank holds the atoms within the
+// ghost cutoff; the ranks across hold atom i too (so they see it meet their own atoms) when it
+// was within the ghost cutoff of that face, as far as their sub-domain goes (taken as wide as
+// this one).
+double FixHsdem::reach_shortfall(int i, const Vec3 &x, double r) const
+{
+  const double reach = r + std::max(rmax_all, r) + neighbor->skin;
+  const double at[3] = {x.x, x.y, x.z};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  double shortfall = 0.0;
+  for (int d = 0; d < 3; d++) {
+    const double lo = domain->sublo[d], hi = domain->subhi[d], width = hi - lo;
+    const double cut = comm->cutghost[d], was = x_at_neighboring[i][d];
+    if (periodic[d] || lo > domain->boxlo[d]) {
+      const double past = (lo - cut) - (at[d] - reach);
+      if (past > 0.0 && (was > lo + cut || at[d] - reach < lo - width))
+        shortfall = std::max(shortfall, past);
+    }
+    if (periodic[d] || hi < domain->boxhi[d]) {
+      const double past = (at[d] + reach) - (hi + cut);
+      if (past > 0.0 && (was < hi - cut || at[d] + reach > hi + width))
+        shortfall = std::max(shortfall, past);
+    }
+  }
+  return shortfall;
+}
+
+// Merged bodies grow past the ghost cutoff set at init: raise it (comm->cutghostuser) as soon
+// as the largest body needs more, with a re-neighboring at the end of this step, so that from
+// the next step on every rank holds every atom a grown body can reach. Nothing is done while
+// nothing grows.
+void FixHsdem::follow_largest_radius(double rmax, double shortfall)
+{
+  rmax_all = rmax;
+  const double needed = 2.0 * rmax + 2.0 * neighbor->skin;
+  if (needed > comm->cutghostuser) {
+    comm->cutghostuser = needed;
+    cutoff_raised = true;    // comm->setup() in pre_exchange, at this re-neighboring
+    next_reneighbor = update->ntimestep;
+  }
+  if (shortfall > 0.0 && !reach_warned) {
+    reach_warned = true;
+    if (comm->me == 0)
+      error->warning(FLERR, "Fix hsdem {}: a body that grew by merging at step {} reaches {:.6g} "
+                     "past the ghost atoms; a collision with an atom beyond them later in that "
+                     "step may have been missed (met as an overlap at the next step). The ghost "
+                     "cutoff follows the largest body from the next step on; 'comm_modify cutoff "
+                     "{:.6g}' covers such growth within a step too (warned once a run)", id,
+                     update->ntimestep, shortfall,
+                     std::max({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]}) +
+                         shortfall);
+  }
 }
 
 // The rank protocol: boundary events (those touching atoms that other ranks also hold) are
@@ -674,6 +746,13 @@ int FixHsdem::nearest_copy(const HsdemDrift &engine, tagint tag, const Vec3 &x) 
 // Atoms merged away in this step leave before the exchange of this (forced) re-neighboring.
 void FixHsdem::pre_exchange()
 {
+  if (cutoff_raised) {
+    // the ghost cutoff grew (follow_largest_radius): the exchange and borders of this
+    // re-neighboring use it (as the integrator does itself when the box changes)
+    comm->setup();
+    if (neighbor->style) neighbor->setup_bins();
+    cutoff_raised = false;
+  }
   int removed_local = 0;
   if (any_dead) {
     // backwards, so the atom moved into a freed place has been looked at already

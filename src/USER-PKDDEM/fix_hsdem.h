@@ -64,6 +64,12 @@ class FixHsdem : public Fix {
   std::vector<pkddem::WallSpec> walls;    // all the wall fixes' walls, in order
 
   double **x_at_neighboring;    // per atom: position at the last re-neighboring
+  // The ghost cutoff follows the largest body (merges grow them): rmax_all is the group's
+  // largest radius at the end of the last step; cutoff_raised asks pre_exchange to set up the
+  // communication again for the raised comm->cutghostuser; reach_warned: the warning of a
+  // body that outgrew the ghosts within a step was given in this run.
+  double rmax_all;
+  bool cutoff_raised, reach_warned;
   int *dead;                    // per atom: merged away in this step, deleted in pre_exchange
   bool any_dead;
 
@@ -83,6 +89,8 @@ class FixHsdem : public Fix {
   void candidate_pairs(const std::vector<pkddem::HardSphere> &bodies,
                        std::vector<std::pair<int, int>> &pairs) const;
   bool shared_local(int i, double margin) const;
+  double reach_shortfall(int i, const pkddem::Vec3 &x, double r) const;
+  void follow_largest_radius(double rmax, double shortfall);
   void run_events(pkddem::HsdemDrift &engine);
   // "wall 2 (disk) of fix wall/pkd ID" for a drift's wall index
   std::string describe_wall(int wall) const;
