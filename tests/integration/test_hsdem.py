@@ -527,6 +527,139 @@ def test_merges_with_migrating_atoms_on_two_ranks():
             f"in 300 steps on 1 and 2 ranks")
 
 
+def event_rows(r):
+    """The per-event log's lines (step, time, kind, id1, id2, speed) as lists of words."""
+    return [line.split() for line in (r.workdir / "events.log").read_text().splitlines()
+            if not line.startswith("#")]
+
+
+# Two clusters of 27 spheres (radius 0.1, a 3x3x3 lattice of spacing 0.25) collapse onto their
+# centres (velocity V0 - (x - c)) and merge into one body each, of radius 0.1 * 27^(1/3) = 0.3,
+# three times the radius the ghost cutoff was set for at init (2 x 0.1 + 2 skin = 0.26). The two
+# grown bodies then meet head on at |c_P - c_Q| = 0.6: through the face between 2 ranks, or
+# through a periodic face, each 0.3 from it, beyond the other side's ghosts unless the cutoff
+# follows the grown radius.
+def clusters_deck(boundary, nprocs, centres, drift, steps):
+    lines = [HEAD.format(boundary=f"{boundary} f f", lo=-2, hi=2).replace(
+        "comm_modify vel yes", f"processors {nprocs} 1 1\ncomm_modify vel yes")]
+    for c in centres:
+        for i in (-1, 0, 1):
+            for j in (-1, 0, 1):
+                for k in (-1, 0, 1):
+                    lines.append(f"create_atoms 1 single {c + 0.25 * i!r} {0.25 * j!r} {0.25 * k!r}\n")
+    lines.append("set group all diameter 0.2\nset group all mass 1.0\ngroup P id 1:27\ngroup Q id 28:54\n")
+    for g, c, v in (("P", centres[0], drift[0]), ("Q", centres[1], drift[1])):
+        lines.append(f"variable vx{g} atom {v!r}-(x-({c!r}))\nvariable vy{g} atom -y\n"
+                     f"variable vz{g} atom -z\nvelocity {g} set v_vx{g} v_vy{g} v_vz{g}\n")
+    lines.append("neighbor 0.03 bin\nneigh_modify delay 0 every 1 check yes\n"
+                 "fix hs all hsdem outcome merge overlap repel log events.log\ntimestep 0.01\n"
+                 f"run {steps}\n"
+                 'print "PKD merges $(f_hs[3])"\nprint "PKD overlaps $(f_hs[4])"\n'
+                 'print "PKD atoms $(atoms)"\n' + DUMP.format(name="final"))
+    return "".join(lines)
+
+
+def test_grown_bodies_meet_across_ranks_and_periodic_faces():
+    """Bodies grown by merges past the radius the ghost cutoff was set for at init still meet
+    other bodies held by another rank or seen through a periodic face: the two grown bodies of
+    clusters_deck merge at the analytic time (|c_P - c_Q| - 2 R) / (2 V0), on 1 and 2 ranks, open
+    and periodic, with no overlap found on the way (before the fix: 2.49 instead of 2.40 on 2
+    ranks, 1.50 instead of 1.40 through the periodic face on 1 rank, met as overlaps)."""
+    R = 0.1 * 27 ** (1 / 3)
+    notes = []
+    for name, boundary, centres, drift, steps in (("open", "f", (-1.5, 1.5), (0.5, -0.5), 260),
+                                                  ("periodic", "p", (-1.0, 1.0), (-0.5, 0.5), 160)):
+        gap = 3.0 if boundary == "f" else 2.0    # between the centres, through the face
+        t_meet = (gap - 2 * R) / 1.0
+        sequences = {}
+        for nprocs in (1, 2):
+            r = pkdtest.run(clusters_deck(boundary, nprocs, centres, drift, steps),
+                            f"hsdem/grown_{name}_np{nprocs}", nprocs=nprocs)
+            what = f"{name} np {nprocs}"
+            assert r["merges"] == 53 and r["atoms"] == 1, f"{what}: {r.values}"
+            assert r["overlaps"] == 0, f"{what}: {r['overlaps']} overlaps found (missed contacts)"
+            rows = event_rows(r)
+            last = rows[-1]
+            assert last[2:5] == ["merge", "1", "28"], f"{what}: last event {last}"
+            assert abs(float(last[1]) - t_meet) < 1e-10, \
+                f"{what}: the grown bodies met at {last[1]}, not at {t_meet!r}"
+            (tag, body), = final_rows(r).items()
+            pkdtest.assert_close(body["m"], 54.0, 1e-15, f"{what}: mass")
+            pkdtest.assert_close(body["R"], 0.1 * 54 ** (1 / 3), 1e-14, f"{what}: radius")
+            assert np.abs(body["v"]).max() < 1e-13, f"{what}: momentum {body['v']}"
+            assert "WARNING: Fix hsdem" not in r.output, f"{what}: {r.output[-1500:]}"
+            sequences[nprocs] = [e[:1] + e[2:5] for e in rows]
+        assert sequences[1] == sequences[2], f"{name}: 1 and 2 ranks merged differently"
+        notes.append(f"{name}: met at {t_meet:.2f} on 1 and 2 ranks")
+    return "; ".join(notes)
+
+
+# a (tag 1) and b (tag 2) merge at t = 0.002 at x = xa; the merged body (R = 2^(1/3) 0.5) then
+# meets c (tag 3), which comes in along x and was within r + r + skin of neither a nor b. On 2
+# ranks (split at x = 0) a and b are one rank's, c the other's.
+SURVIVOR_DECK = HEAD.format(boundary="f f f", lo=-2, hi=2).replace(
+    "comm_modify vel yes", "processors {nprocs} 1 1\ncomm_modify vel yes") + """\
+create_atoms 1 single {xa!r} -0.502 0.0
+create_atoms 1 single {xa!r} 0.502 0.0
+create_atoms 1 single {xc!r} 0.0 0.0
+set group all diameter 1.0
+set group all mass 1.0
+group a id 1
+group b id 2
+group c id 3
+velocity a set 0 1 0
+velocity b set 0 -1 0
+velocity c set {vc!r} 0 0
+neighbor {skin!r} bin
+neigh_modify delay 0 every 1 check yes
+fix hs all hsdem outcome merge overlap repel log events.log
+timestep 0.01
+run 5
+print "PKD merges $(f_hs[3])"
+print "PKD overlaps $(f_hs[4])"
+""" + DUMP.format(name="final")
+
+# (name, skin, xa, xc, vc): 'near': c is a ghost of the rank that executes the merge of a and b
+# (the lower rank, which holds both); 'far': c is 1.132 from the face, beyond the ghost cutoff
+# 2 r + 2 skin = 1.1 of a and b's rank, so only the rank that receives the merge can find it.
+SURVIVOR_CASES = (("near", 0.1, -0.3, 0.854, -4.0), ("far", 0.05, -0.01, 1.132, -2.0))
+
+
+def test_merged_body_meets_a_body_of_neither_constituent():
+    """After a merge the survivor, larger and at the centre of mass, meets a body that was a
+    candidate of neither constituent within the same step, at the analytic time, on 1 and 2
+    ranks, found by the rank that executed the merge or by the one that received it, and
+    mirrored (before the fix it was met at the start of the next step, t = 0.01, as an
+    overlap)."""
+    R, r = 0.5 * 2 ** (1 / 3), 0.5
+    notes = []
+    for name, skin, xa, xc, vc in SURVIVOR_CASES:
+        t_meet = (xc - xa - (R + r)) / -vc
+        # c is farther than r + r + skin from a and from b when the step starts
+        assert math.hypot(xc - xa, 0.502) > 2 * r + skin
+        for s in (1, -1):
+            for nprocs in (1, 2):
+                what = f"{name} side {s} np {nprocs}"
+                run = pkdtest.run(SURVIVOR_DECK.format(nprocs=nprocs, xa=xa * s, xc=xc * s,
+                                                       vc=vc * s, skin=skin),
+                                  f"hsdem/survivor_{name}_{'plus' if s > 0 else 'minus'}_np{nprocs}",
+                                  nprocs=nprocs)
+                rows = event_rows(run)
+                assert [e[:1] + e[2:5] for e in rows] == [["1", "merge", "1", "2"],
+                                                          ["1", "merge", "1", "3"]], f"{what}: {rows}"
+                assert abs(float(rows[0][1]) - 0.002) < 1e-15, f"{what}: {rows[0]}"
+                assert abs(float(rows[1][1]) - t_meet) < 1e-14, \
+                    f"{what}: met c at {rows[1][1]}, not at {t_meet!r}"
+                assert run["overlaps"] == 0, f"{what}: {run['overlaps']} overlaps"
+                (tag, body), = final_rows(run).items()
+                pkdtest.assert_close(body["R"], r * 3 ** (1 / 3), 1e-14, f"{what}: radius")
+                assert abs(body["m"] * body["v"][0] - vc * s) < 1e-13, \
+                    f"{what}: momentum {body['v']}"
+                assert "WARNING: Fix hsdem" not in run.output, f"{what}: {run.output[-1500:]}"
+        notes.append(f"{name}: c met at t = {t_meet:.6f} in step 1")
+    return "; ".join(notes) + " (1 and 2 ranks, both sides)"
+
+
 WALL_DECK = HEAD.format(boundary="f f f", lo=-5, hi=5) + """\
 create_atoms 1 single 0.3 -0.2 1.0
 set group all diameter 0.5
@@ -794,7 +927,9 @@ if __name__ == "__main__":
     pkdtest.main([test_two_body_against_seed_formulas, test_newtons_cradle,
                   test_tunnelling_pair_collides, test_merge_conserves, test_merge_escape_threshold,
                   test_many_merges_conserve_mass_and_momentum,
-                  test_merges_with_migrating_atoms_on_two_ranks, test_hard_walls,
+                  test_merges_with_migrating_atoms_on_two_ranks,
+                  test_grown_bodies_meet_across_ranks_and_periodic_faces,
+                  test_merged_body_meets_a_body_of_neither_constituent, test_hard_walls,
                   test_overlap_adjust, test_hard_curved_walls,
                   test_elastic_gas_conserves_energy, test_haff_law, test_rank_invariance_and_restart,
                   test_malformed_commands_fail_with_message])
