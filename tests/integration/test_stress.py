@@ -388,8 +388,8 @@ SSDEM_CASES = [
     # coincident and touching spheres
     Case("ss_coincident", "ssdem", ss_deck(atoms=two_at(0.0)),
          error=[r"Pair style ssdem: atoms 1 and 2 overlap", r"overlap/error"]),
-    Case("ss_coincident_check_no", "ssdem", ss_deck(atoms=two_at(0.0),
-                                                    style="check no overlap/warn 1 overlap/error 1"),
+    Case("ss_coincident_check_no", "ssdem",
+         ss_deck(atoms=two_at(0.0), style="check no overlap/warn 1 overlap/error 1"),
          error=[r"Pair style ssdem: atoms 1 and 2 overlap", r"overlap/error 1"]),
     Case("ss_three_coincident", "ssdem", ss_deck(
         atoms=two_at(0.0) + "create_atoms 1 single 0 0 0\nset atom 3 diameter 1.0 density 1.0\n"),
@@ -505,7 +505,8 @@ WALL_CASES = [
          error=[r"Fix wall/pkd: cylinder-finite: length must be > 0, not 0"]),
     Case("w_hole_negative", "wall", w_deck("disk origin 0 0 0 orient 0 0 1 radius 1 "
                                            "hole-radius -0.1"),
-         error=[r"Fix wall/pkd: disk: hole-radius must lie in \[0, radius\), not -0\.1 \(radius 1\)"]),
+         error=[r"Fix wall/pkd: disk: hole-radius must lie in \[0, radius\), "
+                r"not -0\.1 \(radius 1\)"]),
     Case("w_osc_freq_zero", "wall", w_deck(PLANE + " osc-ampl 0.1 osc-freq 0"),
          error=[r"Fix wall/pkd: osc-ampl needs osc-freq > 0", r"osc-freq 0$"]),
     Case("w_kn_zero", "wall", w_deck(PLANE + " kn 0"),
@@ -612,7 +613,8 @@ WALL_CASES = [
 def hs_deck(atoms, args="", dt=0.01, steps=100, extra="", box=5, skin=1.0, walls=""):
     return (f"units lj\natom_style sphere\natom_modify map array\nboundary f f f\n"
             f"comm_modify vel yes\nregion box block {-box} {box} {-box} {box} {-box} {box}\n"
-            f"create_box 1 box\n{atoms}neighbor {skin!r} bin\nneigh_modify delay 0 every 1 check yes\n"
+            f"create_box 1 box\n{atoms}neighbor {skin!r} bin\n"
+            f"neigh_modify delay 0 every 1 check yes\n"
             f"{extra}{walls}fix hs all hsdem {args}\ntimestep {dt!r}\n"
             f"thermo_style custom step atoms ke f_hs[1] f_hs[2] f_hs[3] f_hs[4] f_hs[5]\n"
             f"thermo 50\n{dump('init')}run {steps}\n{dump('final')}"
@@ -624,7 +626,8 @@ def hs_atoms(rows):
     """rows: (x y z, vx vy vz, diameter) per atom; mass 1."""
     out = []
     for k, (x, v, d) in enumerate(rows, start=1):
-        out.append(f"create_atoms 1 single {x}\nset atom {k} diameter {d!r}\nset atom {k} mass 1.0\n"
+        out.append(f"create_atoms 1 single {x}\nset atom {k} diameter {d!r}\n"
+                   f"set atom {k} mass 1.0\n"
                    f"group a{k} id {k}\nvelocity a{k} set {v}\n")
     return "".join(out)
 
@@ -706,7 +709,8 @@ HSDEM_CASES = [
     Case("hs_impact_300_small_skin", "hsdem", hs_deck(hs_atoms([("-1 0 0", "300 0 0", 1.0),
                                                                 ("1 0 0", "-300 0 0", 1.0)]),
                                                       dt=1e-3, skin=0.1, steps=10),
-         error=[r"Fix hsdem: an atom moves 0.3 in one step; the neighbor skin must be at least 0.6"]),
+         error=[r"Fix hsdem: an atom moves 0.3 in one step; "
+                r"the neighbor skin must be at least 0.6"]),
     Case("hs_impact_300_wall", "hsdem", hs_deck(hs_atoms([("0 0 1", "0 0 -300", 1.0)]),
                                                 "walls floor", dt=1e-3, walls=HS_FLOOR, steps=10),
          check=all_of(bounces(1), velocity_of(1, "vz", 300.0, 1e-14))),
@@ -744,8 +748,9 @@ HSDEM_CASES = [
          check=momentum_kept(0.0)),
     Case("hs_to_rectangle_edge", "hsdem", hs_deck(hs_atoms([("0.5 -0.5 0", "0 1 0", 1.0)]),
                                                   "walls plate",
-                                                  walls="fix plate all wall/pkd rectangle origin 0 0 0 "
-                                                        "vertex1 1 0 0 vertex2 0 0 1\n",
+                                                  walls="fix plate all wall/pkd rectangle "
+                                                        "origin 0 0 0 vertex1 1 0 0 "
+                                                        "vertex2 0 0 1\n",
                                                   dt=0.01, steps=50),
          check=all_of(bounces(1), energy_kept(1e-14))),
     Case("hs_to_rectangle_corner", "hsdem", hs_deck(hs_atoms([("-0.6 -0.8 0", "0.6 0.8 0", 1.0)]),
@@ -850,10 +855,12 @@ GRAVITY_CASES = [
          error=[r"eps nan", not_a_number("nan")]),
     Case("g_bucket_257", "gravity", g_bad("bucket 257"),
          error=[r"Fix gravity/tree: bucket must be 1 to 256, not 257"]),
-    Case("g_bucket_huge", "gravity", g_bad("bucket 1e400"), error=[r"bucket 1e400", r"Expected integer parameter instead of '1e400'"]),
+    Case("g_bucket_huge", "gravity", g_bad("bucket 1e400"),
+         error=[r"bucket 1e400", r"Expected integer parameter instead of '1e400'"]),
     Case("g_replicas_zero", "gravity", g_bad("replicas 0"),
          error=[r"Fix gravity/tree: replicas must be 1 to 4, not 0"]),
-    Case("g_order_nan", "gravity", g_bad("order nan"), error=[r"order nan", r"Expected integer parameter instead of 'nan'"]),
+    Case("g_order_nan", "gravity", g_bad("order nan"),
+         error=[r"order nan", r"Expected integer parameter instead of 'nan'"]),
     # N = 0, 1, 2
     Case("g_no_atoms", "gravity", g_deck([]), check=pkd_value("energy", 0.0, 0.0)),
     Case("g_one_atom", "gravity", g_deck(["0.3 0.2 0.1"]),
@@ -864,7 +871,8 @@ GRAVITY_CASES = [
          check=all_of(zero_forces, pkd_value("energy", 0.0, 0.0))),
     Case("g_one_atom_2ranks", "gravity", g_deck(["0.3 0.2 0.1"]), nprocs=2,
          check=all_of(zero_forces, pkd_value("energy", 0.0, 0.0))),
-    Case("g_two_theta0", "gravity", g_deck(["0 0 0", "1.5 0.5 -0.25"], "theta 0", masses=[1.0, 3.0]),
+    Case("g_two_theta0", "gravity",
+         g_deck(["0 0 0", "1.5 0.5 -0.25"], "theta 0", masses=[1.0, 3.0]),
          check=all_of(newton_forces(tol=1e-12),
                       pkd_value("energy", -3.0 / math.sqrt(2.5625), 1e-14))),
     Case("g_two_default_theta", "gravity", g_deck(["0 0 0", "1.5 0.5 -0.25"], masses=[1.0, 3.0]),
@@ -878,7 +886,8 @@ GRAVITY_CASES = [
     Case("g_huge_coordinates", "gravity", g_deck(["-1e150 0 0", "1e150 0 0", "0 3e149 0"],
                                                  "theta 0.5", box=2e150),
          check=newton_forces(tol=1e-6)),
-    Case("g_two_huge_masses", "gravity", g_deck(["0 0 0", "1 1 0"], "theta 0", masses=[1e100, 1e100]),
+    Case("g_two_huge_masses", "gravity",
+         g_deck(["0 0 0", "1 1 0"], "theta 0", masses=[1e100, 1e100]),
          check=newton_forces(tol=1e-12)),
     # theta 0 and 1.5
     Case("g_theta0_direct_sum", "gravity", g_deck(SCATTER, "theta 0"),
@@ -907,7 +916,8 @@ GRAVITY_CASES = [
     Case("g_twenty_coincident_spline", "gravity", g_deck(SAME + ["2 2 2"],
                                                          "softening spline eps 0.1"),
          check=net_force_small(1e-6), note="20 atoms > bucket 16 at one point"),
-    Case("g_twenty_coincident_bucket1", "gravity", g_deck(SAME, "softening plummer eps 0.1 bucket 1"),
+    Case("g_twenty_coincident_bucket1", "gravity",
+         g_deck(SAME, "softening plummer eps 0.1 bucket 1"),
          check=zero_forces),
     Case("g_eps_huge", "gravity", g_deck(SCATTER, "softening spline eps 1e300"),
          check=zero_forces),
@@ -930,7 +940,8 @@ GRAVITY_CASES = [
          check=forces_below(5e-5), note="the expansion's residue, replicas 3"),
     Case("g_orbit_h_over_2", "gravity", g_deck(["-0.5 0 0", "0.5 0 0"], "theta 0",
                                                extra="velocity all set 0 0 0\ngroup b id 2\n"
-                                                     "group a id 1\nvelocity a set 0 -0.7071067811865476 0\n"
+                                                     "group a id 1\n"
+                                                     "velocity a set 0 -0.7071067811865476 0\n"
                                                      "velocity b set 0 0.7071067811865476 0\n",
                                                steps=4, dt=math.pi / 1.4142135623730951 / 2),
          check=momentum_kept(1e-14), note="a circular orbit at h = T/2"),
