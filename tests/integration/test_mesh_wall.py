@@ -262,6 +262,69 @@ def case_bed_ranks_and_restart():
             f"fresh history {d_fresh:.1e}")
 
 
+COST = pkdtest.SPHERES_HEAD + """region box block -0.01 0.29 -0.01 0.29 -0.02 0.05
+create_box 1 box
+{atoms}
+set group all diameter {d:.17g} density {rho:.17g}
+pair_style ssdem
+pair_coeff * * kn {kn:.17g} kt {kt:.17g} en 0.5 et 0.5 mus 0.5 mur 0 mut 0
+neighbor 0.002 bin
+fix w all wall/pkd {wall}
+fix g all gravity 9.81 vector 0 0 -1
+fix 1 all nve/sphere
+timestep {h:.17g}
+thermo 0
+run 200
+print "PKD contacts $(f_w[7])"
+run {steps}
+print "PKD contacts_end $(f_w[7])"
+"""
+
+
+def case_cost_10000_vs_100_facets():
+    """196 spheres resting on a flat square mesh of 98 and of 10,082 facets of the same size
+    (4 cm squares, 7 x 7 and 71 x 71 of them: the same contacts, one each, and the same facets
+    near each sphere): the large mesh's time per step is within 2x of the small one's (the best
+    of 3 runs each): each step searches the mesh's grid, not its facets."""
+    h = wp.tau_wall(0.5) / 50.0
+    walls = {"plane": PLANE}
+    for n in (7, 71):
+        stl = MESH_DIR / f"cost{n}.stl"
+        h_cell = 0.04
+        out = ["solid cost"]
+        for i in range(n):
+            for j in range(n):
+                x0, y0 = i * h_cell, j * h_cell
+                a, b = (x0, y0), (x0 + h_cell, y0)
+                c, d = (x0 + h_cell, y0 + h_cell), (x0, y0 + h_cell)
+                for tri in ((a, b, c), (a, c, d)):
+                    out += ["facet normal 0 0 1", "outer loop"]
+                    out += [f"vertex {p[0]:.17g} {p[1]:.17g} 0" for p in tri]
+                    out += ["endloop", "endfacet"]
+        out.append("endsolid cost")
+        MESH_DIR.mkdir(parents=True, exist_ok=True)
+        stl.write_text("\n".join(out) + "\n")
+        walls[n] = f"stl {stl}"
+    atoms = "\n".join(f"create_atoms 1 single {0.01 + 0.02 * i:.17g} {0.01 + 0.02 * j:.17g} "
+                      f"{R - rest_overlap():.17g}" for i in range(14) for j in range(14))
+    times, contacts = {key: math.inf for key in walls}, {}
+    for k in range(3):    # interleaved, so that the machine's load falls on all alike
+        for key, wall in walls.items():
+            deck = COST.format(atoms=atoms, d=2 * R, rho=wp.DENSITY, kn=KN, kt=2.0 / 7.0 * KN,
+                               h=h, wall=wall, steps=2000)
+            res = pkdtest.run(deck, f"mesh_cost_{key}_{k}")
+            loops = [float(line.split()[3]) for line in res.output.splitlines()
+                     if line.startswith("Loop time of")]
+            times[key] = min(times[key], loops[-1] / 2000)
+            contacts[key] = (res["contacts"], res["contacts_end"])
+    assert all(c == (196.0, 196.0) for c in contacts.values()), f"contacts: {contacts}"
+    ratio = times[71] / times[7]
+    assert ratio < 2.0, f"10,082 facets cost {ratio:.2f}x per step of 98 facets"
+    return (f"196 spheres, one contact each: {times[7] * 1e6:.1f} us/step on 98 facets, "
+            f"{times[71] * 1e6:.1f} us/step on 10,082 facets: {ratio:.2f}x (a plane: "
+            f"{times['plane'] * 1e6:.1f} us/step)")
+
+
 def case_too_many_contacts_fails():
     """A sphere far larger than a mesh's facets, pressed into a concave pocket, touches more
     faces than a mesh's contact slots: an ERROR naming the atom and the mesh."""
@@ -296,4 +359,4 @@ if __name__ == "__main__":
     pkdtest.main([case_rest_overlap_is_the_planes, case_restitution_is_the_planes,
                   case_slide_across_edges_is_the_planes,
                   case_oblique_impact_across_the_diagonal, case_bed_ranks_and_restart,
-                  case_too_many_contacts_fails])
+                  case_cost_10000_vs_100_facets, case_too_many_contacts_fails])

@@ -406,7 +406,8 @@ bool assign_mesh_slots(const MeshSurface &mesh, const std::vector<MeshContact> &
   const int n = static_cast<int>(contacts.size());
   if (n > nslots) return false;
   slot_of_contact.assign(n, -1);
-  std::vector<char> claimed(nslots, 0);
+  thread_local std::vector<char> claimed;    // (reused: this runs per atom and step)
+  claimed.assign(nslots, 0);
   auto slot = [&](int s) { return slots + static_cast<std::ptrdiff_t>(s) * kMeshSlotDoubles; };
   auto feature_of = [&](int s) {
     return MeshFeature{static_cast<MeshFeatureKind>(static_cast<int>(slot(s)[0])),
