@@ -660,6 +660,60 @@ def test_merged_body_meets_a_body_of_neither_constituent():
     return "; ".join(notes) + " (1 and 2 ranks, both sides)"
 
 
+# a (tag 1, at x = -1.062, deeper than the ghost cutoff 2 r + 2 skin = 1.05 from the face at 0)
+# merges at t = 0.002 with the heavy b (tag 2, mass 100): the merged body jumps to b's side and
+# meets p (tag 3, at 1.066: beyond rank 0's ghosts, and rank 1 holds no copy of a) in the same
+# step. On 2 ranks no rank can see that pair within the step.
+OUTGROWN_DECK = HEAD.format(boundary="f f f", lo=-2, hi=2).replace(
+    "comm_modify vel yes", "processors {nprocs} 1 1\ncomm_modify vel yes {cutoff}") + """\
+create_atoms 1 single -1.062 0.0 0.0
+create_atoms 1 single -0.06 0.0 0.0
+create_atoms 1 single 1.066 0.0 0.0
+set group all diameter 1.0
+set group all mass 1.0
+set atom 2 mass 100.0
+group a id 1
+group p id 3
+velocity all set 0 0 0
+velocity a set 1 0 0
+velocity p set -1 0 0
+neighbor 0.025 bin
+neigh_modify delay 0 every 1 check yes
+fix hs all hsdem outcome merge overlap repel log events.log
+timestep 0.01
+run 3
+print "PKD merges $(f_hs[3])"
+print "PKD overlaps $(f_hs[4])"
+"""
+
+
+def test_growth_past_the_ghosts_within_a_step_is_warned():
+    """The one case the fix cannot see within the step of a merge: a body that jumps and grows
+    past every rank's ghosts at once (OUTGROWN_DECK). On 1 rank it meets p at the analytic time;
+    on 2 ranks the fix WARNs, naming a comm_modify cutoff, and p is met as an overlap at the
+    next step's start (t = 0.01); with that cutoff 2 ranks equal 1, without a warning."""
+    R, r = 0.5 * 2 ** (1 / 3), 0.5
+    # the merged body: centre of mass of a (at 0.002: -1.06) and b, velocity 1/101
+    X0, V = (-1.06 + 100 * -0.06) / 101, 1.0 / 101
+    t_meet = 0.002 + (1.066 - 0.002 - X0 - (R + r)) / (1.0 + V)
+    one = pkdtest.run(OUTGROWN_DECK.format(nprocs=1, cutoff=""), "hsdem/outgrown_np1")
+    rows = event_rows(one)
+    assert [e[2:5] for e in rows] == [["merge", "1", "2"], ["merge", "1", "3"]], rows
+    assert abs(float(rows[1][1]) - t_meet) < 1e-14, f"1 rank: met p at {rows[1][1]}, not {t_meet!r}"
+    two = pkdtest.run(OUTGROWN_DECK.format(nprocs=2, cutoff=""), "hsdem/outgrown_np2", nprocs=2)
+    warned = [line for line in two.output.splitlines() if "WARNING: Fix hsdem" in line]
+    assert len(warned) == 1 and "comm_modify cutoff" in warned[0], two.output[-2000:]
+    late = event_rows(two)
+    assert late[1][:1] + late[1][2:5] == ["2", "merge", "1", "3"] and float(late[1][1]) == 0.01, late
+    cutoff = float(warned[0].split("'comm_modify cutoff ")[1].split("'")[0])
+    covered = pkdtest.run(OUTGROWN_DECK.format(nprocs=2, cutoff=f"cutoff {cutoff!r}"),
+                          "hsdem/outgrown_np2_cutoff", nprocs=2)
+    assert [e[:5] for e in event_rows(covered)] == [e[:5] for e in rows], event_rows(covered)
+    assert "WARNING: Fix hsdem" not in covered.output, covered.output[-2000:]
+    return (f"1 rank: met at {t_meet:.6f}; 2 ranks: warned, met at 0.01; with comm_modify "
+            f"cutoff {cutoff}: as 1 rank")
+
+
 WALL_DECK = HEAD.format(boundary="f f f", lo=-5, hi=5) + """\
 create_atoms 1 single 0.3 -0.2 1.0
 set group all diameter 0.5
@@ -929,7 +983,8 @@ if __name__ == "__main__":
                   test_many_merges_conserve_mass_and_momentum,
                   test_merges_with_migrating_atoms_on_two_ranks,
                   test_grown_bodies_meet_across_ranks_and_periodic_faces,
-                  test_merged_body_meets_a_body_of_neither_constituent, test_hard_walls,
+                  test_merged_body_meets_a_body_of_neither_constituent,
+                  test_growth_past_the_ghosts_within_a_step_is_warned, test_hard_walls,
                   test_overlap_adjust, test_hard_curved_walls,
                   test_elastic_gas_conserves_energy, test_haff_law, test_rank_invariance_and_restart,
                   test_malformed_commands_fail_with_message])
