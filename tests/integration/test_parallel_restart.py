@@ -338,6 +338,71 @@ def test_restart_round_trip_frictionless():
     return "; ".join(notes)
 
 
+# ---------------------------------------------------------------------------------------------
+# rolling and twisting friction: their contact ages across migration and restart
+
+ROLLING = "0.5 mur 0.1 mut 0.1"    # PAIR's "mus {mus}", followed by rolling and twisting
+# a uniform drift of 3 more along x (the contact forces are Galilean invariant) so that many
+# spheres cross the ranks' boundary within the short run; re-neighboring every 50 steps keeps
+# each sphere's motion between builds (<= 4.3 x 50 h = 0.022) within half the skin
+ROLL_BODY = "velocity all set 3 0 0 sum yes units box\nneigh_modify delay 0 every 50 check no\n"
+
+
+def test_rolling_twisting_across_ranks_and_restart():
+    """Rolling and twisting friction act only on contacts older than their contact time
+    tau = 0.0133 (133 steps; docs/pair_ssdem.md), so the contact's age is history that must
+    travel with migrating atoms and through restart files. The packing's contacts exist from
+    step 0, so they are past tau from step 133 on; over 400 steps the drift carries 41 spheres,
+    each with >= 3 contacts, across the rank boundary (about two thirds of them after step 133).
+    Rolling friction (a torque of fixed size along v_rot / |v_rot|) switches direction when the
+    rolling speed crosses zero, so round-off grows far faster here than with sliding friction
+    alone: the same 1-rank run with only the summation order changed (atom sorting off) differs
+    by d_round (measured 5.7e-9 after 400 steps; 2e-2 after 1000: the run is kept short). Asserted:
+    1 vs 2 ranks, and the restart round trip (200 steps, write_restart, read_restart in a new
+    process, 200) on 1 and 2 ranks, within max(1e-10, 100 d_round) (measured 6e-10, 4e-11 and
+    8e-12: not bitwise on 1 rank, since the restarted run rebuilds its lists from the re-read
+    atoms, another summation order). Sensitivity: losing every contact's history once at step
+    200 (the ages restart from 0: rolling and twisting off for 133 steps) and running without
+    rolling and twisting must differ by more than 1e3 times that bound."""
+    n = 400
+    keys = ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
+    final = lambda r: read_dump(r.workdir / "final.dump")
+    ref = final(pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n"), "roll_1rank"))
+    nosort = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "atom_modify sort 0 0.0\nrun {n}\n"),
+                         "roll_1rank_nosort")
+    d_round = max_diff(ref, final(nosort), keys)
+    bound = max(1e-10, 100 * d_round)
+    two = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n", track=True),
+                      "roll_2rank", nprocs=2)
+    d12 = max_diff(ref, final(two), keys)
+    start, end = read_dump(two.workdir / "start.dump"), read_dump(two.workdir / "end_owner.dump")
+    migrated = [i for i in start if start[i]["c_pr"] != end[i]["c_pr"] and
+                start[i]["c_cn"] >= 3 and end[i]["c_cn"] >= 3]
+    assert len(migrated) >= 20, f"only {len(migrated)} spheres in contact changed rank"
+    assert d12 <= bound, f"1 vs 2 ranks differ by {d12:.3g} > {bound:.3g} (d_round {d_round:.3g})"
+    notes = [f"d_round {d_round:.2g}; {len(migrated)} spheres in contact changed rank; "
+             f"1 vs 2 ranks {d12:.2g}"]
+    read = RESTART_READ.format(newton="on", comm="", n=n // 2).replace(
+        "neigh_modify delay 0 every 100 check no", "neigh_modify delay 0 every 50 check no")
+    for np_, full in ((1, ref), (2, final(two))):
+        first = pkdtest.run(deck(mus=ROLLING, n=n // 2, body=ROLL_BODY + "run {n}\n"
+                                 "write_restart half.restart\n"), f"roll_restart_a_{np_}", nprocs=np_)
+        copy_restart(first, f"roll_restart_b_{np_}")
+        second = pkdtest.run(read, f"roll_restart_b_{np_}", nprocs=np_)
+        d = max_diff(full, final(second), keys)
+        assert d <= bound, f"{np_} ranks: restart round trip differs by {d:.3g} > {bound:.3g}"
+        notes.append(f"restart on {np_}: {d:.2g}")
+    reset = pkdtest.run(deck(mus=ROLLING, n=n // 2, body=ROLL_BODY + "run {n}\n"
+                             "pair_style zero 1.0\npair_coeff * *\n" +
+                             PAIR.format(dt=DT, mus=ROLLING) + "run {n}\n"), "roll_reset")
+    off = pkdtest.run(deck(mus=0.5, n=n, body=ROLL_BODY + "run {n}\n"), "roll_off")
+    d_reset, d_off = max_diff(ref, final(reset), keys), max_diff(ref, final(off), keys)
+    assert min(d_reset, d_off) > 1e3 * bound, \
+        f"history reset {d_reset:.3g}, no rolling/twisting {d_off:.3g}: not far above {bound:.3g}"
+    notes.append(f"history reset at 200: {d_reset:.2g}; mur = mut = 0: {d_off:.2g}")
+    return "; ".join(notes)
+
+
 def test_run_after_fix_halt():
     """A run that fix halt stops before its last step has not kept the drift velocities of
     its last force evaluation (the state fix keeps them only where a later setup is known to
@@ -371,4 +436,5 @@ def test_run_after_fix_halt():
 if __name__ == "__main__":
     pkdtest.main([test_rank_count_invariance, test_history_sensitivity, test_restart_round_trip,
                   test_restart_round_trip_frictionless,
-                  test_restart_with_contacts_on_one_rank_only, test_run_after_fix_halt])
+                  test_restart_with_contacts_on_one_rank_only,
+                  test_rolling_twisting_across_ranks_and_restart, test_run_after_fix_halt])
