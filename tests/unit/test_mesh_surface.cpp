@@ -331,6 +331,19 @@ TEST(MeshSurface, GridSearchFindsWhatBruteForceFinds)
     }
     EXPECT_GT(total, 2000u);
   }
+  // a mesh on the grid's cell lines (facets end exactly on cell sides, where the grid keeps
+  // each in one cell), spheres on those lines too
+  MeshSurface flat = mesh_of(flat_grid(8, 0.32));
+  flat.build_grid(0.04);
+  for (int k = 0; k < 4000; k++) {
+    const double step = 0.01;
+    const Vec3 c{step * std::floor(40 * u(rng) - 4), step * std::floor(40 * u(rng) - 4),
+                 step * std::floor(6 * u(rng) - 3)};
+    const double reach = step * (1 + std::floor(6 * u(rng)));
+    flat.facets_near(c, reach, grid);
+    flat.facets_near_brute_force(c, reach, brute);
+    ASSERT_EQ(grid, brute) << c.x << " " << c.y << " " << c.z << " " << reach;
+  }
 }
 
 // A sphere sliding across a flat grid, through facets, edges and vertices: one contact, in one

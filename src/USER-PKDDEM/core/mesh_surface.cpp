@@ -168,14 +168,24 @@ void MeshSurface::build_grid(double reach)
   auto index = [&](double x, double origin, int n) {
     return std::clamp(static_cast<int>(std::floor((x - origin) / cell_)), 0, n - 1);
   };
+  // the last cell of [lo, hi): below hi's cell when hi is on its lower side
+  auto last = [&](double lo, double hi, double origin, int n) {
+    const int below = static_cast<int>(std::ceil((hi - origin) / cell_)) - 1;
+    return std::clamp(below, index(lo, origin, n), index(hi, origin, n));
+  };
   std::vector<std::pair<int, int>> cell_facet;
   for (int f = 0; f < nf; f++) {
     const Facet &t = facets_[f];
     const Vec3 a = vertices_[t.vertex[0]], b = vertices_[t.vertex[1]], c = vertices_[t.vertex[2]];
     const Vec3 flo = min_of(min_of(a, b), c), fhi = max_of(max_of(a, b), c);
-    for (int i = index(flo.x, lo_.x, dims_[0]); i <= index(fhi.x, lo_.x, dims_[0]); i++)
-      for (int j = index(flo.y, lo_.y, dims_[1]); j <= index(fhi.y, lo_.y, dims_[1]); j++)
-        for (int k = index(flo.z, lo_.z, dims_[2]); k <= index(fhi.z, lo_.z, dims_[2]); k++)
+    // cells [flo, fhi), half-open: a facet that ends on a cell's lower side is not in it (a
+    // sphere whose box starts there is at least its radius away), so a grid-aligned mesh's
+    // facets are each in one cell, not in four
+    const int i1 = last(flo.x, fhi.x, lo_.x, dims_[0]), j1 = last(flo.y, fhi.y, lo_.y, dims_[1]),
+              k1 = last(flo.z, fhi.z, lo_.z, dims_[2]);
+    for (int i = index(flo.x, lo_.x, dims_[0]); i <= i1; i++)
+      for (int j = index(flo.y, lo_.y, dims_[1]); j <= j1; j++)
+        for (int k = index(flo.z, lo_.z, dims_[2]); k <= k1; k++)
           cell_facet.emplace_back((k * dims_[1] + j) * dims_[0] + i, f);
   }
   fill_csr(dims_[0] * dims_[1] * dims_[2], cell_facet, cell_start_, cell_facets_);
