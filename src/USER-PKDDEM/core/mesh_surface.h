@@ -18,8 +18,8 @@
 // two facets where they meet at a shallow concave crease. So a flat mesh gives exactly the
 // plane's contact (one, along its normal); a convex ridge one edge contact; a concave corner
 // sharper than the smooth angle one contact per face. eps is round-off (1e-12 of the mesh's
-// size); the face/edge and edge/vertex decisions read the same numbers, so they never both
-// hold (within eps of a vertex a face and the vertex may both pass: a band of 1e-12).
+// size); the face/edge and edge/vertex decisions read the same numbers, and a vertex yields
+// to a face at it, so that no two of them both hold for one centre.
 // The search grid lives in the mesh's own frame: a mesh that translates never rebuilds it.
 #ifndef PKDDEM_CORE_MESH_SURFACE_H
 #define PKDDEM_CORE_MESH_SURFACE_H
