@@ -342,64 +342,74 @@ def test_restart_round_trip_frictionless():
 # rolling and twisting friction: their contact ages across migration and restart
 
 ROLLING = "0.5 mur 0.1 mut 0.1"    # PAIR's "mus {mus}", followed by rolling and twisting
-# a uniform drift of 3 more along x (the contact forces are Galilean invariant) so that many
-# spheres cross the ranks' boundary within the short run; re-neighboring every 50 steps keeps
-# each sphere's motion between builds (<= 4.3 x 50 h = 0.022) within half the skin
-ROLL_BODY = "velocity all set 3 0 0 sum yes units box\nneigh_modify delay 0 every 50 check no\n"
+# A uniform drift of 3 more along x (the contact forces are Galilean invariant), re-neighboring
+# every 50 steps (each sphere moves <= 4.3 x 50 h = 0.022 between builds, within half the
+# skin), and the packing shifted by -0.1 in x: its lattice planes at the ranks' boundaries
+# (x = 0 and 3.88) then reach them between steps 230 and 270, when every contact is older than
+# tau (133 steps).
+ROLL_BODY = ("velocity all set 3 0 0 sum yes units box\n"
+             "neigh_modify delay 0 every 50 check no\n"
+             "displace_atoms all move -0.1 0 0 units box\n")
+ROLL_HALF = 200
+OWNERS_MID = "write_dump all custom mid_owner.dump id c_pr c_cn modify format float %.17g\n"
 
 
 def test_rolling_twisting_across_ranks_and_restart():
     """Rolling and twisting friction act only on contacts older than their contact time
     tau = 0.0133 (133 steps; docs/pair_ssdem.md), so the contact's age is history that must
     travel with migrating atoms and through restart files. The packing's contacts exist from
-    step 0, so they are past tau from step 133 on; over 400 steps the drift carries 41 spheres,
-    each with >= 3 contacts, across the rank boundary (about two thirds of them after step 133).
-    Rolling friction (a torque of fixed size along v_rot / |v_rot|) switches direction when the
-    rolling speed crosses zero, so round-off grows far faster here than with sliding friction
-    alone: the same 1-rank run with only the summation order changed (atom sorting off) differs
-    by d_round (measured 5.7e-9 after 400 steps; 2e-2 after 1000: the run is kept short). Asserted:
-    1 vs 2 ranks, and the restart round trip (200 steps, write_restart, read_restart in a new
-    process, 200) on 1 and 2 ranks, within max(1e-10, 100 d_round) (measured 6e-10, 4e-11 and
-    8e-12: not bitwise on 1 rank, since the restarted run rebuilds its lists from the re-read
-    atoms, another summation order). Sensitivity: losing every contact's history once at step
-    200 (the ages restart from 0: rolling and twisting off for 133 steps) and running without
-    rolling and twisting must differ by more than 1e3 times that bound."""
-    n = 400
+    step 0; the drift (ROLL_BODY) carries two lattice planes across the ranks' boundaries
+    between steps 200 and 400 (measured: 72 spheres, each with >= 3 contacts, change rank
+    there; asserted >= 30). Rolling friction (a torque of fixed size along v_rot / |v_rot|)
+    switches direction when the rolling speed crosses zero, so round-off grows far faster than
+    with sliding friction alone: the same 1-rank run with only the summation order changed
+    (atom sorting off) differs by d_round (measured 9.8e-10 after 400 steps; 2e-2 after 1000:
+    the run is kept short). Asserted: 1 vs 2 ranks within max(1e-10, 100 d_round) (measured
+    6.4e-11); the restart round trip (200 steps, write_restart, read_restart in a new process,
+    200 more, across the migrations) bitwise on 1 rank (the restart falls on a re-neighboring
+    step of the continuous run, which builds its lists from the same atoms in the same order)
+    and within the same bound on 2 ranks (measured 0 on both). Sensitivity: the ages zeroed on
+    migration (a deliberate break of FixSsdemState::unpack_exchange) gave 1 vs 2 ranks 0.97;
+    losing every contact's history once at step 200 (0.39) and running without rolling and
+    twisting (2.1) must differ by more than 1e3 times the bound."""
+    n = ROLL_HALF
     keys = ("xu", "yu", "zu", "vx", "vy", "vz", "omegax", "omegay", "omegaz")
     final = lambda r: read_dump(r.workdir / "final.dump")
-    ref = final(pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n"), "roll_1rank"))
-    nosort = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "atom_modify sort 0 0.0\nrun {n}\n"),
+    split = ROLL_BODY + "run {n}\nrun {n}\n"
+    ref = final(pkdtest.run(deck(mus=ROLLING, n=n, body=split), "roll_1rank"))
+    nosort = pkdtest.run(deck(mus=ROLLING, n=n, body="atom_modify sort 0 0.0\n" + split),
                          "roll_1rank_nosort")
     d_round = max_diff(ref, final(nosort), keys)
     bound = max(1e-10, 100 * d_round)
-    two = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n", track=True),
-                      "roll_2rank", nprocs=2)
+    two = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n" + OWNERS_MID +
+                           "run {n}\n", track=True), "roll_2rank", nprocs=2)
     d12 = max_diff(ref, final(two), keys)
-    start, end = read_dump(two.workdir / "start.dump"), read_dump(two.workdir / "end_owner.dump")
-    migrated = [i for i in start if start[i]["c_pr"] != end[i]["c_pr"] and
-                start[i]["c_cn"] >= 3 and end[i]["c_cn"] >= 3]
-    assert len(migrated) >= 20, f"only {len(migrated)} spheres in contact changed rank"
+    mid, end = read_dump(two.workdir / "mid_owner.dump"), read_dump(two.workdir / "end_owner.dump")
+    migrated = [i for i in mid if mid[i]["c_pr"] != end[i]["c_pr"] and
+                mid[i]["c_cn"] >= 3 and end[i]["c_cn"] >= 3]
+    assert len(migrated) >= 30, f"only {len(migrated)} spheres in contact changed rank after step {n}"
     assert d12 <= bound, f"1 vs 2 ranks differ by {d12:.3g} > {bound:.3g} (d_round {d_round:.3g})"
-    notes = [f"d_round {d_round:.2g}; {len(migrated)} spheres in contact changed rank; "
-             f"1 vs 2 ranks {d12:.2g}"]
-    read = RESTART_READ.format(newton="on", comm="", n=n // 2).replace(
+    notes = [f"d_round {d_round:.2g}; {len(migrated)} spheres in contact changed rank after "
+             f"step {n}; 1 vs 2 ranks {d12:.2g}"]
+    read = RESTART_READ.format(newton="on", comm="", n=n).replace(
         "neigh_modify delay 0 every 100 check no", "neigh_modify delay 0 every 50 check no")
     for np_, full in ((1, ref), (2, final(two))):
-        first = pkdtest.run(deck(mus=ROLLING, n=n // 2, body=ROLL_BODY + "run {n}\n"
+        first = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n"
                                  "write_restart half.restart\n"), f"roll_restart_a_{np_}", nprocs=np_)
         copy_restart(first, f"roll_restart_b_{np_}")
         second = pkdtest.run(read, f"roll_restart_b_{np_}", nprocs=np_)
         d = max_diff(full, final(second), keys)
-        assert d <= bound, f"{np_} ranks: restart round trip differs by {d:.3g} > {bound:.3g}"
+        limit = 0.0 if np_ == 1 else bound
+        assert d <= limit, f"{np_} ranks: restart round trip differs by {d:.3g} > {limit:.3g}"
         notes.append(f"restart on {np_}: {d:.2g}")
-    reset = pkdtest.run(deck(mus=ROLLING, n=n // 2, body=ROLL_BODY + "run {n}\n"
+    reset = pkdtest.run(deck(mus=ROLLING, n=n, body=ROLL_BODY + "run {n}\n"
                              "pair_style zero 1.0\npair_coeff * *\n" +
                              PAIR.format(dt=DT, mus=ROLLING) + "run {n}\n"), "roll_reset")
-    off = pkdtest.run(deck(mus=0.5, n=n, body=ROLL_BODY + "run {n}\n"), "roll_off")
+    off = pkdtest.run(deck(mus=0.5, n=n, body=split), "roll_off")
     d_reset, d_off = max_diff(ref, final(reset), keys), max_diff(ref, final(off), keys)
     assert min(d_reset, d_off) > 1e3 * bound, \
         f"history reset {d_reset:.3g}, no rolling/twisting {d_off:.3g}: not far above {bound:.3g}"
-    notes.append(f"history reset at 200: {d_reset:.2g}; mur = mut = 0: {d_off:.2g}")
+    notes.append(f"history reset at {n}: {d_reset:.2g}; mur = mut = 0: {d_off:.2g}")
     return "; ".join(notes)
 
 
