@@ -903,12 +903,15 @@ def test_hard_curved_walls():
     """A sphere (radius 0.25, en 0.7, smooth) bounces once off each wall type fix hsdem takes
     besides a still plane: the face of a disk, a rectangle and a triangle, and the inside of an
     infinite and a finite cylinder and of a closed shell, which are found by conservative
-    advancement (docs/fix_wall_pkd.md: never past the contact, gap below 1e-9 of the radius).
-    Against the analytic contact (curved_wall_bounce): the event log's time within 1e-8
-    (measured below 1e-10) and its normal speed to 1e-8 (the log prints 9 digits); the final velocity to 1e-9 (the normal
-    at a contact found 1e-10 early is off by ~1e-10); the final position, the straight flights
-    before and after, to 1e-8. On 1 and 2 ranks (the box split at x = 0, which the sphere
-    crosses before or after the contact): the same."""
+    advancement (docs/fix_wall_pkd.md: never past the contact; the gap left is below 1e-9 of
+    the radius, so the contact comes at most 2.5e-10 / v_n = 1.7e-10 early). Against the
+    analytic contact (curved_wall_bounce): the event log's time within 3e-10 and its normal
+    speed to 1e-8 (the log prints 9 digits); the final velocity and position (straight flights
+    before and after) to 1e-9 (a contact 1.7e-10 early turns the normal by ~3e-10 and shifts
+    the flight by ~5e-10). Measured: time 3.5e-12 (faces) to 1.3e-11 (cylinders), velocity
+    0 to 1.3e-11, position 9e-12 to 2.7e-11. On 1 and 2 ranks (the box split at x = 0, which
+    the sphere crosses before or after the contact): the same. With the advancement's gap
+    tolerance 1e4 times larger the disk's position is off by 1.35e-8."""
     worst = 0.0
     for name, wall, kind in CURVED_WALLS:
         x0, v0, tc, xc, v1, vn = curved_wall_bounce(kind)
@@ -925,9 +928,9 @@ def test_hard_curved_walls():
             assert len(events) == 1 and events[0][2] == "wall", f"{what}: events {events}"
             t_log, speed = float(events[0][1]), float(events[0][5])
             a = final_rows(r)[1]
-            errors = {"contact time": abs(t_log - tc) / 1e-8, "normal speed": abs(speed - vn) / 1e-8,
+            errors = {"contact time": abs(t_log - tc) / 3e-10, "normal speed": abs(speed - vn) / 1e-8,
                       "velocity": np.abs(a["v"] - v1).max() / 1e-9,
-                      "position": np.abs(a["x"] - (xc + v1 * (T - tc))).max() / 1e-8}
+                      "position": np.abs(a["x"] - (xc + v1 * (T - tc))).max() / 1e-9}
             for q, e in errors.items():
                 assert e <= 1.0, f"{what}: {q} off by {e:.3g} of its tolerance"
             worst = max(worst, abs(t_log - tc))
