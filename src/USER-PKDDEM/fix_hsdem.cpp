@@ -11,6 +11,7 @@
 #include "pkddem_units.h"
 
 #include "core/keyword_list.h"
+#include "core/ssdem_material.h"
 
 #include "engine_compat.h"
 #include "atom.h"
@@ -104,14 +105,13 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
     }
     if (iarg + 1 >= narg) error->all(FLERR, "Fix hsdem: keyword {} needs a value", key);
     const std::string value = arg[iarg + 1];
-    if (key == "en") {
-      options.e.en = utils::numeric(FLERR, value, false, lmp);
-      if (!(options.e.en >= 0.0 && options.e.en <= 1.0))
-        error->all(FLERR, "Fix hsdem: en must be in [0, 1], not {}", value);
-    } else if (key == "et") {
-      options.e.et = utils::numeric(FLERR, value, false, lmp);
-      if (!(options.e.et >= -1.0 && options.e.et <= 1.0))
-        error->all(FLERR, "Fix hsdem: et must be in [-1, 1], not {}", value);
+    if (key == "en" || key == "et") {
+      // the hard-sphere rule, which its walls' en and et (fix wall/pkd) obey too
+      const double e = utils::numeric(FLERR, value, false, lmp);
+      const std::string problem =
+          pkddem::restitution_problem(key, e, pkddem::RestitutionLaw::HardSphere);
+      if (!problem.empty()) error->all(FLERR, "Fix hsdem: {}", problem);
+      (key == "en" ? options.e.en : options.e.et) = e;
     } else if (key == "outcome") {
       if (value == "bounce") {
         options.outcome = pkddem::kHsdemBounce;

@@ -245,6 +245,14 @@ void FixWallPkd::init()
   const std::size_t soft_walls = mesh ? 1 : walls.size();
   for (std::size_t w = 0; w < soft_walls; w++) {
     const pkddem::SsdemMaterialSpec &given = walls[w].material;
+    // read under the hard-sphere rule (the wall could have been one of fix hsdem's): as a soft
+    // wall, its en and et obey pair_coeff ssdem's
+    std::string key;
+    const std::string problem =
+        given.restitution_problems(pkddem::RestitutionLaw::SoftSphere, &key);
+    if (!problem.empty())
+      error->all(FLERR, "Fix wall/pkd: {}: {}; {} is a soft wall (pair_style ssdem)", key,
+                 problem, describe_wall(w));
     wall_speed_bound = std::max(wall_speed_bound, pkddem::wall_speed_bound(walls[w]));
     for (int t = 1; t <= ntypes; t++) {
       pkddem::SsdemMaterial m = pair->type_material(t);

@@ -339,6 +339,58 @@ def test_messages_name_command_value_and_remedy():
     return f"{len(MESSAGE_CASES)} decks each failed naming the command, value and remedy"
 
 
+def test_restitution_ranges_are_one_rule_for_pairs_and_walls():
+    """en and et: one rule per contact law, the same for pairs and walls (core/ssdem_material.h,
+    restitution_problem). Soft-sphere (pair_coeff ssdem, fix wall/pkd under it): (0,1];
+    hard-sphere (fix hsdem's en, et and its fix wall/pkd walls): en in [0,1], et in [-1,1].
+    The edges run; values past them are ERRORs naming the command, keyword, value and range."""
+    hard_wall = "fix w all wall/pkd plane origin 0 0 -2 orient 0 0 1 {}"
+    accepted = [
+        ("soft_pair_edges", deck(pair_coeff="pair_coeff * * kn 1e4 en 1e-6 et 1e-6")),
+        ("soft_pair_one", deck(pair_coeff="pair_coeff * * kn 1e4 en 1 et 1")),
+        ("soft_wall_edges", wall_deck("0 0 0.02", "fix floor all wall/pkd plane origin 0 0 0 "
+                                      "orient 0 0 1 en 1e-6 epst 1")),
+        ("hard_pair_edges", hsdem_deck("0 0 0", "velocity all set 0 0 -1", "en 0 et -1")),
+        ("hard_wall_edges", hsdem_deck("0 0 0", hard_wall.format("epsn 0 epst -1") +
+                                       "\nvelocity all set 0 0 -1")),
+        ("hard_wall_one", hsdem_deck("0 0 0", hard_wall.format("en 1 et 1"))),
+    ]
+    problems = []
+    for name, text in accepted:
+        r, hang = run_case(name, text)
+        if hang or r.returncode != 0:
+            problems.append(f"{name}: refused: {hang or r.error_text()}")
+    rejected = [
+        ("soft_pair_en0", deck(pair_coeff="pair_coeff * * kn 1e4 en 0"),
+         ["Pair_coeff ssdem", "en must lie in (0,1], not 0", "soft-sphere"]),
+        ("soft_pair_et_negative", deck(pair_coeff="pair_coeff * * kn 1e4 et -1"),
+         ["Pair_coeff ssdem", "et must lie in (0,1], not -1"]),
+        # a soft wall with hard-sphere values: refused at the run, naming the wall
+        ("soft_wall_en0", wall_deck("0 0 0.02", "fix floor all wall/pkd plane origin 0 0 0 "
+                                    "orient 0 0 1 epsn 0"),
+         ["Fix wall/pkd: en: en must lie in (0,1], not 0", "wall 1 (plane) of fix wall/pkd floor"]),
+        ("soft_wall_et_negative", wall_deck("0 0 0.02", "fix floor all wall/pkd plane origin 0 0 0 "
+                                            "orient 0 0 1 et -0.5"),
+         ["Fix wall/pkd: et: et must lie in (0,1], not -0.5", "wall 1 (plane) of fix wall/pkd floor"]),
+        ("hard_wall_et_below", hsdem_deck("0 0 0", hard_wall.format("epst -1.5")),
+         ["Fix wall/pkd", "epst", "et must lie in [-1,1], not -1.5"]),
+        ("hard_wall_en_negative", hsdem_deck("0 0 0", hard_wall.format("en -0.1")),
+         ["Fix wall/pkd", "en must lie in [0,1], not -0.1"]),
+        ("hard_pair_en_negative", hsdem_deck("0 0 0", "", "en -0.1"),
+         ["Fix hsdem", "en must lie in [0,1], not -0.1", "hard-sphere"]),
+        ("hard_pair_et_above", hsdem_deck("0 0 0", "", "et 1.5"),
+         ["Fix hsdem", "et must lie in [-1,1], not 1.5"]),
+    ]
+    for name, text, expected in rejected:
+        r, hang = run_case(name, text)
+        problem = pkdtest.malformed_input_problem(name, r, hang, expected)
+        if problem:
+            problems.append(problem)
+    if problems:
+        raise AssertionError("\n".join(problems))
+    return f"{len(accepted)} edge decks ran, {len(rejected)} decks past the edges refused"
+
+
 def test_good_material_file_works():
     # control for the material cases: the same deck with a valid file (in cgs units) runs
     r, hang = run_case("material_good", deck(
@@ -366,4 +418,6 @@ def test_good_material_file_works():
 
 if __name__ == "__main__":
     pkdtest.main([test_malformed_inputs_fail_with_message, test_timestep_check,
-                  test_messages_name_command_value_and_remedy, test_good_material_file_works])
+                  test_messages_name_command_value_and_remedy,
+                  test_restitution_ranges_are_one_rule_for_pairs_and_walls,
+                  test_good_material_file_works])

@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 using pkddem::SsdemMaterialFile;
 using pkddem::SsdemMaterialSpec;
+using pkddem::RestitutionLaw;
+using pkddem::restitution_problem;
 
 namespace {
 std::string write_temp(const std::string &name, const std::string &text)
@@ -36,6 +39,43 @@ TEST(SsdemMaterial, DefaultsAndRanges)
   EXPECT_NE(spec.set("mur", std::nan("")), "");
   EXPECT_NE(spec.set("bogus", 1.0), "");
   EXPECT_FALSE(spec.is_keyword("bogus"));
+}
+
+TEST(SsdemMaterial, RestitutionRangesAreOneRulePerLaw)
+{
+  // soft-sphere (pair_coeff ssdem, soft walls): en, et in (0,1]
+  using L = RestitutionLaw;
+  for (const char *key : {"en", "et"}) {
+    for (double ok : {1.0, 0.5, 1e-300}) EXPECT_EQ(restitution_problem(key, ok, L::SoftSphere), "");
+    for (double bad : {0.0, -0.5, -1.0, 1.0 + 1e-15, std::nan("")})
+      EXPECT_NE(restitution_problem(key, bad, L::SoftSphere), "") << key << " " << bad;
+  }
+  // hard-sphere (fix hsdem and its walls): en in [0,1], et in [-1,1]
+  for (double ok : {0.0, 0.5, 1.0}) EXPECT_EQ(restitution_problem("en", ok, L::HardSphere), "");
+  for (double ok : {-1.0, 0.0, 1.0}) EXPECT_EQ(restitution_problem("et", ok, L::HardSphere), "");
+  for (double bad : {-1e-300, 1.0 + 1e-15, -1.0, std::nan("")})
+    EXPECT_NE(restitution_problem("en", bad, L::HardSphere), "") << bad;
+  for (double bad : {-1.0 - 1e-15, 1.0 + 1e-15, std::nan("")})
+    EXPECT_NE(restitution_problem("et", bad, L::HardSphere), "") << bad;
+  // the message names the key, the range, the value and the law
+  EXPECT_EQ(restitution_problem("et", -0.5, L::SoftSphere).rfind("et must lie in (0,1], not -0.5", 0),
+            0u);
+  EXPECT_NE(restitution_problem("et", -0.5, L::SoftSphere).find("soft-sphere"), std::string::npos);
+  EXPECT_EQ(restitution_problem("et", -1.5, L::HardSphere).rfind("et must lie in [-1,1], not -1.5", 0),
+            0u);
+  EXPECT_EQ(restitution_problem("en", -0.1, L::HardSphere).rfind("en must lie in [0,1], not -0.1", 0),
+            0u);
+  // a spec applies the law it is given (pair_coeff: soft), and re-checks what it holds
+  SsdemMaterialSpec spec;
+  EXPECT_NE(spec.set("et", -1.0), "");
+  EXPECT_EQ(spec.set("et", -1.0, L::HardSphere), "");
+  EXPECT_EQ(spec.set("en", 0.0, L::HardSphere), "");
+  EXPECT_EQ(spec.restitution_problems(L::HardSphere), "");
+  EXPECT_EQ(spec.restitution_problems(L::SoftSphere).rfind("en must lie in (0,1], not 0", 0), 0u);
+  EXPECT_EQ(spec.set("en", 0.7), "");
+  EXPECT_EQ(spec.restitution_problems(L::SoftSphere).rfind("et must lie in (0,1], not -1", 0), 0u);
+  SsdemMaterialSpec none;    // nothing given: nothing to check
+  EXPECT_EQ(none.restitution_problems(L::SoftSphere), "");
 }
 
 TEST(SsdemMaterial, MixingIsGeometric)

@@ -77,7 +77,17 @@ TEST(WallSpec, MaterialInEitherNaming)
   EXPECT_EQ(w.material.m.en, 0.8);
   EXPECT_TRUE(w.material.has_kn);
   EXPECT_EQ(w.material.m.mus, 0.3);
-  EXPECT_NE(parse_wall(words("type plane epsn 1.5"), w).find("en must lie in (0,1]"),
+  // en and et are read under the hard-sphere rule, the wider (a wall may be fix hsdem's): en 0
+  // and et -1 pass, for fix wall/pkd to refuse under the soft-sphere rule if the wall is soft
+  EXPECT_NE(parse_wall(words("type plane epsn 1.5"), w).find("epsn: en must lie in [0,1], not 1.5"),
+            std::string::npos);
+  EXPECT_NE(parse_wall(words("type plane epst -1.5"), w).find("epst: et must lie in [-1,1]"),
+            std::string::npos);
+  ASSERT_EQ(parse_wall(words("type plane epsn 0 epst -1"), w), "");
+  EXPECT_EQ(w.material.m.en, 0.0);
+  EXPECT_EQ(w.material.m.et, -1.0);
+  EXPECT_EQ(w.material.restitution_problems(RestitutionLaw::HardSphere), "");
+  EXPECT_NE(w.material.restitution_problems(RestitutionLaw::SoftSphere).find("en must lie in (0,1]"),
             std::string::npos);
 }
 

@@ -27,6 +27,19 @@ const std::vector<std::string> &ssdem_material_keywords()
   return keywords;
 }
 
+std::string restitution_problem(const std::string &key, double value, RestitutionLaw law)
+{
+  const bool soft = law == RestitutionLaw::SoftSphere;
+  const double low = key == "et" && !soft ? -1.0 : 0.0;
+  const bool low_open = soft;    // (0,1] for soft contacts, [0,1] and [-1,1] for hard ones
+  if (std::isfinite(value) && (low_open ? value > low : value >= low) && value <= 1.0) return "";
+  return key + " must lie in " + (low_open ? "(" : "[") + format_value(low) + ",1], not " +
+      format_value(value) +
+      (soft ? " (soft-sphere contacts: pair_style ssdem, and fix wall/pkd under it; en 0 and et < 0"
+              " are for fix hsdem's hard-sphere collisions)"
+            : " (hard-sphere collisions: fix hsdem, and the fix wall/pkd walls it uses)");
+}
+
 bool SsdemMaterialSpec::is_keyword(const std::string &key) const
 {
   for (const char *k : kKeywords)
@@ -34,7 +47,7 @@ bool SsdemMaterialSpec::is_keyword(const std::string &key) const
   return false;
 }
 
-std::string SsdemMaterialSpec::set(const std::string &key, double value)
+std::string SsdemMaterialSpec::set(const std::string &key, double value, RestitutionLaw law)
 {
   if (!std::isfinite(value)) return key + " must be finite, not " + format_value(value);
   for (unsigned k = 0; k < sizeof(kKeywords) / sizeof(kKeywords[0]); k++)
@@ -48,14 +61,26 @@ std::string SsdemMaterialSpec::set(const std::string &key, double value)
     m.kt = value;
     has_kt = true;
   } else if (key == "en" || key == "et") {
-    if (value <= 0.0 || value > 1.0)
-      return key + " must lie in (0,1], not " + format_value(value);
+    const std::string problem = restitution_problem(key, value, law);
+    if (!problem.empty()) return problem;
     (key == "en" ? m.en : m.et) = value;
   } else if (key == "mus" || key == "mur" || key == "mut") {
     if (value < 0.0) return key + " must be >= 0, not " + format_value(value);
     (key == "mus" ? m.mus : key == "mur" ? m.mur : m.mut) = value;
   } else {
     return "unknown keyword " + key;
+  }
+  return "";
+}
+
+std::string SsdemMaterialSpec::restitution_problems(RestitutionLaw law, std::string *key) const
+{
+  for (unsigned k : {2u, 3u}) {    // en, et in kKeywords
+    if (!(given & (1u << k))) continue;
+    const std::string problem = restitution_problem(kKeywords[k], k == 2 ? m.en : m.et, law);
+    if (problem.empty()) continue;
+    if (key) *key = kKeywords[k];
+    return problem;
   }
   return "";
 }

@@ -14,14 +14,32 @@ namespace pkddem {
 // The material keywords (kn kt en et mus mur mut), in the order pair_coeff ssdem documents them.
 const std::vector<std::string> &ssdem_material_keywords();
 
+// Which contact law a coefficient of restitution is for: one rule per law, for pairs and walls
+// alike. SoftSphere (pair_style ssdem, and fix wall/pkd's walls under it): en and et in (0,1],
+// as pkdgrav's soft-sphere code asserts (the dashpot's C = 2 zeta sqrt(k mu) needs ln e: e = 0
+// is critical damping, whose contact never ends, no contact time tau for the timestep rule and
+// rolling friction; e < 0 has no dashpot). HardSphere (fix hsdem, and the fix wall/pkd walls it
+// collides with): en in [0,1] (0: the normal approach stopped), et in [-1,1] (-1: perfectly
+// rough, u_t reversed; 1: smooth), as pkdgrav's hard-sphere collisions.
+enum class RestitutionLaw { SoftSphere, HardSphere };
+
+// "" or what is wrong with en or et (key) = value under that law, naming the key, the range,
+// the law and the value.
+std::string restitution_problem(const std::string &key, double value, RestitutionLaw law);
+
 // A material under construction: remembers which values were given, for defaults and mixing.
 struct SsdemMaterialSpec {
   SsdemMaterial m;
   bool has_kn = false, has_kt = false;
 
   bool is_keyword(const std::string &key) const;
-  // Sets one value after checking its range; returns "" or what is wrong.
-  std::string set(const std::string &key, double value);
+  // Sets one value after checking its range (en and et under `law`); returns "" or what is
+  // wrong.
+  std::string set(const std::string &key, double value,
+                  RestitutionLaw law = RestitutionLaw::SoftSphere);
+  // The given en and et checked under `law` (a wall's, read under the wider hard-sphere rule,
+  // once it is known to be soft); "" or what is wrong, and then *key, if given, is its key.
+  std::string restitution_problems(RestitutionLaw law, std::string *key = nullptr) const;
   // limit_damping (a flag, no value): the normal force clamped at zero
   void set_limit_damping();
   // Applies the defaults (kt = 2/7 kn); returns "" or what is missing.

@@ -149,7 +149,9 @@ std::string parse_wall_words(const std::vector<std::string> &words, WallSpec &ou
     if (entry->kind == WallKeywordKind::Material && entry->values == 0) {
       out.material.set_limit_damping();    // (the one flag among them)
     } else if (entry->kind == WallKeywordKind::Material) {
-      problem = out.material.set(entry->material, v[0]);
+      // en and et under the hard-sphere rule, the wider: a wall may become one of fix hsdem's
+      // (fix wall/pkd checks a soft wall's under the soft-sphere rule at its init)
+      problem = out.material.set(entry->material, v[0], RestitutionLaw::HardSphere);
       if (!problem.empty()) return key + ": " + problem;
     } else if (key == "origin") g.origin = vec;
     else if (key == "orient") {

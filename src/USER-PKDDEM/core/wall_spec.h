@@ -26,7 +26,9 @@ struct WallMotion {
 struct WallSpec {
   WallGeometry geometry;    // at time 0
   WallMotion motion;
-  SsdemMaterialSpec material;    // only the values given; the rest come from the particle's type
+  // only the values given; the rest come from the particle's type. en and et are checked under
+  // the hard-sphere rule (RestitutionLaw): a soft wall's must be checked again under its own
+  SsdemMaterialSpec material;
   double transparency = 0.0;     // pkdgrav's rendering hints: read (wall files), unused
   int color = 0;
 };
