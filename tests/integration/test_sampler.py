@@ -88,11 +88,12 @@ def check_run(r, overlap_file):
         assert abs(r["mass_left"] + r["mass_out"] - m0) < 1e-12 * m0
         assert r["mass_ejected"] <= r["mass_out"] + 1e-12
     # projectile + grains - initial = impulse of walls and gravity: the deck sums the walls'
-    # force every step as velocity Verlet applies it, so what is left is the round-off of those
-    # sums over 40,000 steps: measured 5e-13 to 1.8e-10 of the projectile's momentum with the
-    # material's en and mus; a force applied but not reported (or reported twice) is far above
-    # the bound of 1e-8 (examples/sampler/README.md: en 0.5 leaves 1e-7, not explained)
-    assert abs(r["dP"]) < 1e-8 * abs(r["P0proj"]), (r["dP"], r["P0proj"])
+    # force every step as velocity Verlet applies it, h (F_0/2 + F_1 + ... + F_n/2), with F_0
+    # the walls' force at the run's setup, so what is left is the round-off of those sums:
+    # measured 3e-13 to 2.8e-12 of the projectile's momentum over 40,000 steps (1e-14 over
+    # 10,000), and 2e-11 bounds it. (F_0 taken from an earlier run 0 with other coefficients or
+    # another timestep left 4e-8 at en 0.5, 3e-9 at mus 0.1: examples/sampler/README.md.)
+    assert abs(r["dP"]) < 2e-11 * abs(r["P0proj"]), (r["dP"], r["P0proj"])
     omax = max_overlap(overlap_file)
     assert omax < OVERLAP_LIMIT, omax
     assert not warnings(r, "overlap"), warnings(r, "overlap")
@@ -145,6 +146,20 @@ def cone_ejects_no_less_than_disk_and_sphere():
         for s in shapes)
 
 
+def momentum_is_kept_at_en_05_and_mus_01():
+    """The balance with coefficients other than the material's (en 0.5, mus 0.1: the deck's
+    pair_coeff then differs from the one its first run 0 used), 5 ms of the cone's impact."""
+    target()
+    notes = []
+    for label, values in (("en05", {"en": 0.5}), ("mus01", {"mus": 0.1})):
+        r = run("in.impact", f"impact_cone60_{label}", shape="cone60", tend=0.005,
+                tag=f"impact_cone60_{label}", seed=4821, **values)
+        assert abs(r["dP"]) < 2e-11 * abs(r["P0proj"]), (label, r["dP"], r["P0proj"])
+        assert abs(r["Px"]) < 2e-11 * abs(r["P0proj"]), (label, r["Px"], r["P0proj"])
+        notes.append(f"{label}: {abs(r['dP'] / r['P0proj']):.1e}")
+    return "momentum residual " + ", ".join(notes)
+
+
 def microgravity_ejects_more():
     r1, r5 = impact("cone60"), impact("cone60", 1e-5)
     check_run(r5, r5.workdir / "overlap.impact_cone60_g1e-05.dat")
@@ -170,5 +185,6 @@ if __name__ == "__main__":
         shutil.rmtree(WORK)
     pkdtest.main([target_bed_is_settled_and_level, cone60_impact_conserves_mass_and_momentum,
                   disk_impact_conserves_mass_and_momentum, sphere_impact_conserves_mass_and_momentum,
+                  momentum_is_kept_at_en_05_and_mus_01,
                   cone_ejects_no_less_than_disk_and_sphere, microgravity_ejects_more,
                   horn_shot_at_300_m_per_s])
