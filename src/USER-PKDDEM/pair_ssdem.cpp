@@ -835,13 +835,31 @@ double PairSSDEM::single(int i, int j, int itype, int jtype, double rsq, double,
 
 /* ---------------------------------------------------------------------- */
 
+// The restart section's layout. Format 2 starts with RESTART_MARK (a value overlap/warn cannot
+// have), then the format, the settings, and per type pair the seven coefficients and the
+// limit_damping flag; format 1, without the mark (files written before limit_damping), starts
+// with overlap/warn and has the seven coefficients only.
+static constexpr double RESTART_MARK = -2026.1220;
+static constexpr int RESTART_FORMAT = 2;
+
+static void material_values(const SsdemMaterial &m, double *v)
+{
+  const double values[7] = {m.kn, m.kt, m.en, m.et, m.mus, m.mur, m.mut};
+  std::copy(values, values + 7, v);
+}
+
 void PairSSDEM::write_restart(FILE *fp)
 {
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
-      if (setflag[i][j]) fwrite(&material_of(i, j), sizeof(SsdemMaterial), 1, fp);
+      if (!setflag[i][j]) continue;
+      double values[7];
+      material_values(material_of(i, j), values);
+      const int limit_damping = material_of(i, j).limit_damping ? 1 : 0;
+      fwrite(values, sizeof(double), 7, fp);
+      fwrite(&limit_damping, sizeof(int), 1, fp);
     }
   }
 }
@@ -856,9 +874,24 @@ void PairSSDEM::read_restart(FILE *fp)
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (setflag[i][j]) {
+        double values[7];
+        int limit_damping = 0;
+        if (me == 0) {
+          utils::sfread(FLERR, values, sizeof(double), 7, fp, nullptr, error);
+          if (restart_format >= 2)
+            utils::sfread(FLERR, &limit_damping, sizeof(int), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(values, 7, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&limit_damping, 1, MPI_INT, 0, world);
         SsdemMaterial &m = material_of(i, j);
-        if (me == 0) utils::sfread(FLERR, &m, sizeof(SsdemMaterial), 1, fp, nullptr, error);
-        MPI_Bcast(&m, sizeof(SsdemMaterial), MPI_BYTE, 0, world);
+        m.kn = values[0];
+        m.kt = values[1];
+        m.en = values[2];
+        m.et = values[3];
+        m.mus = values[4];
+        m.mur = values[5];
+        m.mut = values[6];
+        m.limit_damping = limit_damping != 0;
         material_of(j, i) = m;
       }
     }
@@ -867,6 +900,8 @@ void PairSSDEM::read_restart(FILE *fp)
 
 void PairSSDEM::write_restart_settings(FILE *fp)
 {
+  fwrite(&RESTART_MARK, sizeof(double), 1, fp);
+  fwrite(&RESTART_FORMAT, sizeof(int), 1, fp);
   fwrite(&overlap_warn, sizeof(double), 1, fp);
   fwrite(&overlap_error, sizeof(double), 1, fp);
   fwrite(&check_flag, sizeof(int), 1, fp);
@@ -875,13 +910,28 @@ void PairSSDEM::write_restart_settings(FILE *fp)
 void PairSSDEM::read_restart_settings(FILE *fp)
 {
   if (comm->me == 0) {
-    utils::sfread(FLERR, &overlap_warn, sizeof(double), 1, fp, nullptr, error);
+    // format 2's mark, or format 1's overlap/warn
+    double first = 0.0;
+    utils::sfread(FLERR, &first, sizeof(double), 1, fp, nullptr, error);
+    restart_format = 1;
+    if (first == RESTART_MARK) {
+      utils::sfread(FLERR, &restart_format, sizeof(int), 1, fp, nullptr, error);
+      if (restart_format != RESTART_FORMAT)
+        error->one(FLERR, "Pair style ssdem: the restart file's coefficients are in format {}; "
+                   "this build reads formats 1 and {} (write it again with this build, or give "
+                   "pair_style and pair_coeff after read_restart)", restart_format,
+                   RESTART_FORMAT);
+      utils::sfread(FLERR, &overlap_warn, sizeof(double), 1, fp, nullptr, error);
+    } else {
+      overlap_warn = first;
+    }
     utils::sfread(FLERR, &overlap_error, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &check_flag, sizeof(int), 1, fp, nullptr, error);
   }
   MPI_Bcast(&overlap_warn, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&overlap_error, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&check_flag, 1, MPI_INT, 0, world);
+  MPI_Bcast(&restart_format, 1, MPI_INT, 0, world);
 }
 
 /* ---------------------------------------------------------------------- */

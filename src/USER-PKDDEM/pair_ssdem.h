@@ -115,6 +115,7 @@ class PairSSDEM : public Pair {
   // settings
   double overlap_warn, overlap_error;
   int check_flag;
+  int restart_format = 2;    // of the restart file being read (write_restart's layout)
 
   // coefficients: given per type pair (setflag), finished or mixed in init_one
   std::vector<pkddem::SsdemMaterial> material;    // (ntypes+1)^2, row-major

@@ -242,6 +242,47 @@ def case_limit_damping_as_stock_granular():
     return "; ".join(notes)
 
 
+def case_restart_file_of_the_first_format():
+    """Restart files written before limit_damping (format 1: the settings, then per type pair
+    the seven coefficients, raw) still read: a format-2 file of the same deck is turned into
+    format 1 (its mark and format number, and each pair's limit_damping flag, cut out), and
+    the collision run from it gives the same rebound to the last bit."""
+    import struct
+    en, r = 0.5, 0.01
+    m = mass(r)
+    mu = m / 2
+    tau = contact_time(en, mu)
+    h = tau / 50
+    gap = 0.1 * r
+    values = dict(x1=-(r + gap / 2), x2=r + gap / 2, d1=2 * r, d2=2 * r, rho=DENSITY,
+                  v1=V0 / 2, v2=-V0 / 2, kn=KN, en=en, skin=0.2 * r, h=h,
+                  steps=int(math.ceil((gap / V0 + 2.0 * tau) / h)),
+                  pair=SSDEM_PAIR.format(kn=KN, en=en, extra=""))
+    setup = pkdtest.run(DECK_ATOMS.format(**values) + "write_restart spheres.restart\n",
+                        "restart_format1_setup")
+    data = (setup.workdir / "spheres.restart").read_bytes()
+    mark = struct.pack("=di", -2026.1220, 2)
+    assert data.count(mark) == 1, "the pair style's section has no format-2 mark"
+    at = data.index(mark)
+    # then overlap/warn, overlap/error (doubles), check (int); setflag (int), 7 doubles, flag
+    settings = at + len(mark) + 8 + 8 + 4
+    flag_at = settings + 4 + 7 * 8
+    assert struct.unpack_from("=i", data, settings)[0] == 1
+    assert struct.unpack_from("=i", data, flag_at)[0] == 0
+    old = data[:at] + data[at + len(mark):flag_at] + data[flag_at + 4:]
+    (setup.workdir / "format1.restart").write_bytes(old)
+    results = {}
+    for name in ("spheres", "format1"):
+        deck = (f"read_restart {setup.workdir / (name + '.restart')}\ncomm_modify vel yes\n" +
+                DECK_RUN.format(**values))
+        res = pkdtest.run(deck, f"restart_format1_{name}")
+        results[name] = (res["v1"], res["v2"])
+    assert results["format1"] == results["spheres"], results
+    e = (results["format1"][1] - results["format1"][0]) / V0
+    pkdtest.assert_close(e, en, 0.01, "restitution after a format-1 restart")
+    return f"format-1 file read: e = {e:.6f}, the same bits as from the format-2 file"
+
+
 WALL = pkdtest.SPHERES_HEAD + """region box block -0.1 0.1 -0.1 0.1 0 0.2
 create_box 1 box
 create_atoms 1 single 0 0 {z0:.17g}
@@ -330,5 +371,5 @@ def case_rigid_body_collides_with_its_mass():
 if __name__ == "__main__":
     pkdtest.main([case_en_050, case_en_080, case_en_095, case_unequal_spheres,
                   case_rigid_body_collides_with_its_mass, case_limit_damping_as_stock_granular,
-                  case_limit_damping_on_a_wall,
+                  case_limit_damping_on_a_wall, case_restart_file_of_the_first_format,
                   case_unequal_spheres_two_ranks, case_error_against_timestep])
