@@ -7,6 +7,7 @@
 #include "pair_ssdem.h"
 #include "pkddem_citations.h"
 
+#include "core/contact_history_store.h"
 #include "core/keyword_list.h"
 
 #include "engine_compat.h"
@@ -500,6 +501,17 @@ void FixWallPkd::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  // a file written before the history kept the dashpot's kicks: its records are today's
+  // first values (SsdemHistory::size_without_kick per contact), read with the kicks at 0
+  const int old_history = SsdemHistory::size_without_kick;
+  const int records = mesh ? pkddem::kMeshSlotsPerAtom : static_cast<int>(walls.size());
+  const int old_width = mesh ? pkddem::kMeshSlotDoubles - SsdemHistory::size + old_history
+                             : old_history;
+  if (static_cast<int>(extra[nlocal][m]) == records * old_width + 1 && records > 0) {
+    pkddem::widen_records(&extra[nlocal][m + 1], records, old_width, history_size / records,
+                          history[nlocal]);
+    return;
+  }
   if (static_cast<int>(extra[nlocal][m]) != history_size + 1 && mesh)
     error->one(FLERR, "Fix wall/pkd {}: the restart file holds {} doubles of wall history per "
                "atom, this fix's mesh has {} ({} contact slots): was it written with another "

@@ -273,6 +273,123 @@ TEST(SsdemContact, RestitutionDoesNotDependOnWhereInAStepTheContactStarts)
   EXPECT_NEAR(0.5 * (hi + lo), en, 0.003 * en);
 }
 
+// A head-on impact, of two equal spheres or of a sphere on a plane wall, integrated as
+// collide() does, with the surfaces meeting at `phase` (0..1) of a step after the step's
+// time: returns the relative restitution error |e - en| / en.
+static double phase_restitution_error(double en, double steps_per_tau, double phase, bool wall)
+{
+  const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5;
+  const double mu = wall ? m : 0.5 * m;
+  const double tau = contact_time(kn, en, mu);
+  const double dt = tau / steps_per_tau;
+  const auto prm = params(kn, en);
+  SsdemTerms t;
+  t.damping = true;
+  // the closing speed 2 v0 (v0 on the wall): the surfaces meet `phase` of a step after a step
+  const double closing = wall ? v0 : 2.0 * v0;
+  const double gap = (3.0 + phase) * closing * dt;
+  // sphere 1 at x1 moving +x; sphere 2 mirrors it (or the wall at x = 0)
+  double x1 = wall ? -r - gap : -r - 0.5 * gap, v1 = v0, f1 = 0.0;
+  SsdemHistory h;
+  bool touching = false;
+  auto force = [&]() {
+    auto p = sphere({x1, 0, 0}, r, m, {v1, 0, 0});
+    p.v_pred.x = v1 + 0.5 * dt * f1 / m;
+    SsdemContact c;
+    if (wall) {
+      const double overlap = x1 + r;
+      touching = overlap > 0.0;
+      if (!touching) return 0.0;
+      ssdem_wall_contact_dynamic(t, prm, p, {-1, 0, 0}, overlap, Vec3{}, Vec3{}, h, dt, true,
+                                 c);
+    } else {
+      auto n = sphere({-x1, 0, 0}, r, m, {-v1, 0, 0});
+      n.v_pred.x = -p.v_pred.x;
+      touching = ssdem_contact_dynamic(t, prm, p, n, h, dt, true, c);
+      if (!touching) return 0.0;
+    }
+    return c.force.x;
+  };
+  int contact_steps = 0;
+  for (int step = 0; step < 1000000 && !(contact_steps > 0 && !touching); step++) {
+    v1 += 0.5 * dt * f1 / m;
+    x1 += dt * v1;
+    f1 = force();
+    if (touching) contact_steps++;
+    v1 += 0.5 * dt * f1 / m;
+  }
+  return std::fabs(-v1 / v0 - en) / en;
+}
+
+static double worst_phase_restitution_error(double en, double steps_per_tau, bool wall)
+{
+  double worst = 0.0;
+  for (int k = 0; k < 24; k++)
+    worst = std::max(worst, phase_restitution_error(en, steps_per_tau, k / 24.0, wall));
+  return worst;
+}
+
+TEST(SsdemContact, WorstPhaseRestitutionErrorIsSecondOrderInTheStep)
+{
+  // The dashpot's kick at a contact's first and last steps counts the time in contact: if a
+  // step's count reached into the next step's window and the contact was still there at the
+  // next step, which counted that time again, the error was first order at some phases
+  // (4.5% at tau/20, 0.36% at tau/200 for en 0.5). Over 24 phases of the first touch within
+  // a step, the worst error must be C (h/tau)^2: measured C = 5.54 (en 0.5) and 1.25 (en 0.8)
+  // at tau/20 to tau/200, on 24 phases and on 3000, pair and wall alike; bounded by 8 and 1.8
+  // (before, C reached 18 to 135 for en 0.5, and 5.5 for en 0.8 at tau/20).
+  for (bool wall : {false, true}) {
+    for (const auto &[en, constant] : {std::pair{0.5, 8.0}, std::pair{0.8, 1.8}}) {
+      for (double steps : {20.0, 50.0, 200.0}) {
+        const double worst = worst_phase_restitution_error(en, steps, wall);
+        EXPECT_LT(worst, constant / (steps * steps))
+            << (wall ? "wall" : "pair") << " en " << en << " h = tau/" << steps << ": C = "
+            << worst * steps * steps;
+      }
+    }
+  }
+}
+
+TEST(SsdemContact, AnEvaluationWithoutUpdateRepeatsTheDashpotsKick)
+{
+  // A run's setup after a break or a restart, and single(), must give the force of the last
+  // update, also at a contact's first and last steps, where the dashpot's kick depends on the
+  // step before (the history's kick_behind): through a head-on contact at 24 phases, each
+  // update is followed by an evaluation of the same state without update.
+  const double kn = 1e4, m = 0.01, r = 0.01, v0 = 0.5, en = 0.5;
+  const double dt = contact_time(kn, en, 0.5 * m) / 20;
+  const auto prm = params(kn, en);
+  SsdemTerms t;
+  t.damping = true;
+  int steps_with_kick_ahead = 0, compared = 0;
+  for (int k = 0; k < 24; k++) {
+    double x1 = -r - 0.5 * (3.0 + k / 24.0) * 2.0 * v0 * dt, v1 = v0, f1 = 0.0;
+    SsdemHistory h;
+    bool touched = false, touching = false;
+    for (int step = 0; step < 1000 && !(touched && !touching); step++) {
+      v1 += 0.5 * dt * f1 / m;
+      x1 += dt * v1;
+      auto p = sphere({x1, 0, 0}, r, m, {v1, 0, 0}), n = sphere({-x1, 0, 0}, r, m, {-v1, 0, 0});
+      p.v_pred.x = v1 + 0.5 * dt * f1 / m;
+      n.v_pred.x = -p.v_pred.x;
+      SsdemContact updated, repeated;
+      touching = ssdem_contact_dynamic(t, prm, p, n, h, dt, true, updated);
+      f1 = touching ? updated.force.x : 0.0;
+      if (touching) {
+        touched = true;
+        SsdemHistory copy = h;
+        ASSERT_TRUE(ssdem_contact_dynamic(t, prm, p, n, copy, dt, false, repeated));
+        EXPECT_EQ(repeated.force.x, updated.force.x) << "phase " << k << ", step " << step;
+        compared++;
+        if (h.kick_ahead != 0.0) steps_with_kick_ahead++;
+      }
+      v1 += 0.5 * dt * f1 / m;
+    }
+  }
+  EXPECT_GT(compared, 24 * 15);
+  EXPECT_GE(steps_with_kick_ahead, 24);    // every contact's last step, at least
+}
+
 // The damped linear oscillator (unit natural frequency, damping ratio zeta) closes at x = 0
 // with speed v0: x = v0/wd exp(-zeta t) sin(wd t). Its force kn x + C_n dx/dt is zero at
 // wd t* = pi - 2 asin(zeta) and tensile from there to the parting at wd t = pi, where it is
