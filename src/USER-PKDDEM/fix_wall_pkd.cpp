@@ -489,11 +489,15 @@ int FixWallPkd::unpack_exchange(int nlocal, double *buf)
   return history_size;
 }
 
+// An atom's restart record: its length, RESTART_MARK (records written before the history kept
+// the dashpot's kicks have none: they start with a spring), then the histories. The mark, not
+// the length, tells the layouts apart: 9 walls of today's 11 doubles are as long as 11 of 9.
 int FixWallPkd::pack_restart(int i, double *buf)
 {
-  buf[0] = history_size + 1;
-  std::copy(history[i], history[i] + history_size, buf + 1);
-  return history_size + 1;
+  buf[0] = history_size + 2;
+  buf[1] = PairSSDEM::RESTART_MARK;
+  std::copy(history[i], history[i] + history_size, buf + 2);
+  return history_size + 2;
 }
 
 void FixWallPkd::unpack_restart(int nlocal, int nth)
@@ -501,35 +505,41 @@ void FixWallPkd::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  // a file written before the history kept the dashpot's kicks: its records are today's
-  // first values (SsdemHistory::size_without_kick per contact), read with the kicks at 0
-  const int old_history = SsdemHistory::size_without_kick;
+  const int length = static_cast<int>(extra[nlocal][m]);
+  const double *record = &extra[nlocal][m + 1];
+  const bool marked = length >= 2 && record[0] == PairSSDEM::RESTART_MARK;
+  const int stored = marked ? length - 2 : length - 1;
   const int records = mesh ? pkddem::kMeshSlotsPerAtom : static_cast<int>(walls.size());
-  const int old_width = mesh ? pkddem::kMeshSlotDoubles - SsdemHistory::size + old_history
-                             : old_history;
-  if (static_cast<int>(extra[nlocal][m]) == records * old_width + 1 && records > 0) {
-    pkddem::widen_records(&extra[nlocal][m + 1], records, old_width, history_size / records,
-                          history[nlocal]);
+  if (!marked) {
+    // written before the history kept the dashpot's kicks: its records are today's first
+    // values (SsdemHistory::size_without_kick per contact), read with the kicks at 0
+    const int old_width = mesh ? pkddem::kMeshSlotDoubles - SsdemHistory::size
+                                     + SsdemHistory::size_without_kick
+                               : SsdemHistory::size_without_kick;
+    if (records > 0 && stored == records * old_width) {
+      pkddem::widen_records(record, records, old_width, history_size / records, history[nlocal]);
+      return;
+    }
+  } else if (stored == history_size) {
+    std::copy(record + 1, record + 1 + history_size, history[nlocal]);
     return;
   }
-  if (static_cast<int>(extra[nlocal][m]) != history_size + 1 && mesh)
+  const int width = marked ? SsdemHistory::size : SsdemHistory::size_without_kick;
+  if (mesh)
     error->one(FLERR, "Fix wall/pkd {}: the restart file holds {} doubles of wall history per "
                "atom, this fix's mesh has {} ({} contact slots): was it written with another "
-               "wall, or by a version that made each STL facet a wall?", id,
-               static_cast<int>(extra[nlocal][m]) - 1, history_size, pkddem::kMeshSlotsPerAtom);
-  if (static_cast<int>(extra[nlocal][m]) != history_size + 1)
-    error->one(FLERR, "Fix wall/pkd {}: the restart file holds history for {} walls, this fix "
-               "has {}", id, (static_cast<int>(extra[nlocal][m]) - 1) / SsdemHistory::size,
-               walls.size());
-  std::copy(&extra[nlocal][m + 1], &extra[nlocal][m + 1] + history_size, history[nlocal]);
+               "wall, or by a version that made each STL facet a wall?", id, stored,
+               history_size, pkddem::kMeshSlotsPerAtom);
+  error->one(FLERR, "Fix wall/pkd {}: the restart file holds history for {} walls, this fix "
+             "has {}", id, stored / width, walls.size());
 }
 
 int FixWallPkd::size_restart(int)
 {
-  return history_size + 1;
+  return history_size + 2;
 }
 
 int FixWallPkd::maxsize_restart()
 {
-  return history_size + 1;
+  return history_size + 2;
 }

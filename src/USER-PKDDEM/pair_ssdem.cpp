@@ -839,7 +839,6 @@ double PairSSDEM::single(int i, int j, int itype, int jtype, double rsq, double,
 // have), then the format, the settings, and per type pair the seven coefficients and the
 // limit_damping flag; format 1, without the mark (files written before limit_damping), starts
 // with overlap/warn and has the seven coefficients only.
-static constexpr double RESTART_MARK = -2026.1220;
 static constexpr int RESTART_FORMAT = 2;
 
 static void material_values(const SsdemMaterial &m, double *v)

@@ -89,6 +89,9 @@ class PairSSDEM : public Pair {
   void check_timestep();
 
   static constexpr const char *STATE_FIX_ID = "PKDDEM_SSDEM_STATE";
+  // Opens pkddem's restart records of a newer layout (the pair's coefficients, fix wall/pkd's
+  // wall histories): a value that no field they start with (overlap/warn, a spring) ever has
+  static constexpr double RESTART_MARK = -2026.1220;
 
  protected:
   template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);

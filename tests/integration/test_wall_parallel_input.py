@@ -428,6 +428,60 @@ def restart_second(first, name, nprocs, floor="floor", cyl="cyl"):
     return pkdtest.run(deck, name, nprocs=nprocs)
 
 
+def wall_file(count):
+    """A wall file of `count` planes: the first under the sphere of RESTART_COUNT_DECK, the rest
+    far below it."""
+    return "".join(f"wall\ntype plane\norigin 0 0 {-k:g}\norient 0 0 1\n" for k in range(count))
+
+
+RESTART_COUNT_DECK = """\
+units si
+atom_style sphere
+comm_modify vel yes
+boundary f f f
+region box block -0.1 0.1 -0.1 0.1 -20 0.1
+create_box 1 box
+{atoms}
+pair_style ssdem
+pair_coeff * * kn 1e3 en 0.5 mus 0.5
+fix walls all wall/pkd file {walls}
+fix move all nve/sphere
+timestep 1e-5
+{run}
+"""
+
+
+def test_restart_with_another_wall_count_fails():
+    """A restart file's wall histories read into a fix of as many walls as wrote them; into one
+    of another count, an ERROR that gives both counts. The records carry a mark: without it,
+    9 walls of today's 11 doubles (99) read as 11 walls of the layout without the dashpot's
+    kicks (9 doubles each), silently. Control: 9 walls read into 9 walls run."""
+    files = {"nine.walls": wall_file(9), "eleven.walls": wall_file(11)}
+    first = pkdtest.run(RESTART_COUNT_DECK.format(
+        atoms="create_atoms 1 single 0 0 0.0045\nset atom 1 diameter 0.01 density 2500\n"
+              "velocity all set 0.01 0 -0.01",
+        walls="nine.walls", run="run 50\nwrite_restart nine.restart"),
+        "wall_count_restart_a", files=files)
+    restart = (first.workdir / "nine.restart").read_bytes()
+    outcomes = {}
+    for walls in ("nine.walls", "eleven.walls"):
+        work = pkdtest.WORK / f"wall_count_restart_{walls.split('.')[0]}"
+        work.mkdir(parents=True, exist_ok=True)
+        (work / "nine.restart").write_bytes(restart)
+        deck = RESTART_COUNT_DECK.replace("units si\natom_style sphere\n", "").replace(
+            "region box block -0.1 0.1 -0.1 0.1 -20 0.1\ncreate_box 1 box\n", "").replace(
+            "boundary f f f\n", "")
+        outcomes[walls] = pkdtest.run("read_restart nine.restart\n" + deck.format(
+            atoms="", walls=walls, run="run 10"), work.name, files=files, check=False)
+    good, bad = outcomes["nine.walls"], outcomes["eleven.walls"]
+    assert good.returncode == 0, f"9 walls into 9 failed:\n{good.output[-1500:]}"
+    assert "All restart file peratom fix info was re-assigned" in good.output, good.output[-800:]
+    assert bad.returncode != 0 and \
+        "the restart file holds history for 9 walls, this fix has 11" in bad.output, (
+            f"9 walls' histories read into 11 walls without the ERROR:\n{bad.output[-1500:]}")
+    return "9 walls' histories read into 9 walls; into 11: the ERROR naming both counts"
+
+
 def wall_slip_speeds(rows, t):
     """Tangential slip speeds of the wall contacts at time t: the sphere's surface velocity at
     its contact point relative to the wall's (both walls move at (BED_V, 0, 0)), for the floor
@@ -783,5 +837,6 @@ def test_valid_controls_run():
 
 if __name__ == "__main__":
     pkdtest.main([test_stock_forces_and_torques, test_rank_count_invariance,
-                  test_restart_round_trip, test_malformed_walls_fail_with_message,
+                  test_restart_round_trip, test_restart_with_another_wall_count_fails,
+                  test_malformed_walls_fail_with_message,
                   test_valid_controls_run])
