@@ -383,24 +383,8 @@ void FixSsdemState::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int length = static_cast<int>(extra[nlocal][m]);
   const double *block = &extra[nlocal][m + 1];
-  const double *contacts = block + unpack_velocities(nlocal, block);
-  // the contacts' record: today's, or one written before the history kept the dashpot's
-  // kicks (SsdemHistory::size_without_kick values per contact), read with those at 0
-  const int count = static_cast<int>(contacts[0]);
-  const int rest = length - static_cast<int>(contacts - block) - 1;
-  const int values = store.values_per_contact();
-  const int old_values = pkddem::SsdemHistory::size_without_kick;
-  if (rest == 1 + count * (1 + values))
-    store.unpack(nlocal, contacts);
-  else if (rest == 1 + count * (1 + old_values))
-    store.unpack_widened(nlocal, contacts, old_values);
-  else
-    error->one(FLERR, "Fix {}: the restart file's contact history of atom {} has {} values for "
-               "{} contacts, neither {} nor {} per contact: not a restart file of pair_style "
-               "ssdem's, or a damaged one", STYLE, atom->tag[nlocal], rest - 1, count,
-               1 + values, 1 + old_values);
+  store.unpack(nlocal, block + unpack_velocities(nlocal, block));
 }
 
 int FixSsdemState::size_restart(int i)

@@ -7,7 +7,6 @@
 #include "pair_ssdem.h"
 #include "pkddem_citations.h"
 
-#include "core/contact_history_store.h"
 #include "core/keyword_list.h"
 
 #include "engine_compat.h"
@@ -489,9 +488,9 @@ int FixWallPkd::unpack_exchange(int nlocal, double *buf)
   return history_size;
 }
 
-// An atom's restart record: its length, RESTART_MARK (records written before the history kept
-// the dashpot's kicks have none: they start with a spring), then the histories. The mark, not
-// the length, tells the layouts apart: 9 walls of today's 11 doubles are as long as 11 of 9.
+// An atom's restart record: its length, RESTART_MARK (so that a later layout of the histories
+// is told from this one by the mark, not by a length that another wall count can match;
+// records written before the mark start with a spring), then the histories.
 int FixWallPkd::pack_restart(int i, double *buf)
 {
   buf[0] = history_size + 2;
@@ -507,31 +506,21 @@ void FixWallPkd::unpack_restart(int nlocal, int nth)
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
   const int length = static_cast<int>(extra[nlocal][m]);
   const double *record = &extra[nlocal][m + 1];
+  // (records written before the mark have the same layout, without it)
   const bool marked = length >= 2 && record[0] == PairSSDEM::RESTART_MARK;
   const int stored = marked ? length - 2 : length - 1;
-  const int records = mesh ? pkddem::kMeshSlotsPerAtom : static_cast<int>(walls.size());
-  if (!marked) {
-    // written before the history kept the dashpot's kicks: its records are today's first
-    // values (SsdemHistory::size_without_kick per contact), read with the kicks at 0
-    const int old_width = mesh ? pkddem::kMeshSlotDoubles - SsdemHistory::size
-                                     + SsdemHistory::size_without_kick
-                               : SsdemHistory::size_without_kick;
-    if (records > 0 && stored == records * old_width) {
-      pkddem::widen_records(record, records, old_width, history_size / records, history[nlocal]);
-      return;
-    }
-  } else if (stored == history_size) {
-    std::copy(record + 1, record + 1 + history_size, history[nlocal]);
+  if (stored == history_size) {
+    const double *values = marked ? record + 1 : record;
+    std::copy(values, values + history_size, history[nlocal]);
     return;
   }
-  const int width = marked ? SsdemHistory::size : SsdemHistory::size_without_kick;
   if (mesh)
     error->one(FLERR, "Fix wall/pkd {}: the restart file holds {} doubles of wall history per "
                "atom, this fix's mesh has {} ({} contact slots): was it written with another "
                "wall, or by a version that made each STL facet a wall?", id, stored,
                history_size, pkddem::kMeshSlotsPerAtom);
   error->one(FLERR, "Fix wall/pkd {}: the restart file holds history for {} walls, this fix "
-             "has {}", id, stored / width, walls.size());
+             "has {}", id, stored / SsdemHistory::size, walls.size());
 }
 
 int FixWallPkd::size_restart(int)

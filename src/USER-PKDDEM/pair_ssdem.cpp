@@ -590,7 +590,7 @@ void PairSSDEM::compute(int eflag, int vflag)
 template <bool Damping, bool Friction, bool Rolling, bool Twisting>
 void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
 {
-  constexpr bool kHistory = Damping || Friction || Rolling || Twisting;    // (terms.history())
+  constexpr bool kHistory = Friction || Rolling || Twisting;
   constexpr bool kRates = Damping || Rolling || Twisting;
   if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
 

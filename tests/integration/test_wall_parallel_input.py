@@ -453,9 +453,7 @@ timestep 1e-5
 
 def test_restart_with_another_wall_count_fails():
     """A restart file's wall histories read into a fix of as many walls as wrote them; into one
-    of another count, an ERROR that gives both counts. The records carry a mark: without it,
-    9 walls of today's 11 doubles (99) read as 11 walls of the layout without the dashpot's
-    kicks (9 doubles each), silently. Control: 9 walls read into 9 walls run."""
+    of another count, an ERROR that gives both counts. Control: 9 walls read into 9 walls run."""
     files = {"nine.walls": wall_file(9), "eleven.walls": wall_file(11)}
     first = pkdtest.run(RESTART_COUNT_DECK.format(
         atoms="create_atoms 1 single 0 0 0.0045\nset atom 1 diameter 0.01 density 2500\n"

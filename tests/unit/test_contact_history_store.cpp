@@ -43,21 +43,3 @@ TEST(ContactHistoryStore, PackUnpackRoundTripAndCopy)
   store.clear(2);
   EXPECT_EQ(store.max_packed_size(3), 1);
 }
-
-TEST(ContactHistoryStore, ARecordOfFewerValuesReadsWithTheNewOnesAtZero)
-{
-  // a restart file written before the history grew at its end: 2 values per contact, read
-  // into a store of 4
-  ContactHistoryStore store(4);
-  store.resize(1);
-  const std::vector<double> old_record = {2, 5, 0.25, -3, 6, 7, 8};
-  EXPECT_EQ(store.unpack_widened(0, old_record.data(), 2), 7);
-  ASSERT_EQ(store.count(0), 2);
-  const std::vector<double> five = {0.25, -3, 0, 0}, six = {7, 8, 0, 0};
-  EXPECT_EQ(std::vector<double>(store.find(0, 5), store.find(0, 5) + 4), five);
-  EXPECT_EQ(std::vector<double>(store.find(0, 6), store.find(0, 6) + 4), six);
-  // widen_records in place (a wall's per-atom array): 3 records of 2 into 3 of 3
-  std::vector<double> walls = {1, 2, 3, 4, 5, 6, -1, -1, -1};
-  pkddem::widen_records(walls.data(), 3, 2, 3, walls.data());
-  EXPECT_EQ(walls, (std::vector<double>{1, 2, 0, 3, 4, 0, 5, 6, 0}));
-}

@@ -105,10 +105,6 @@ Scene make_scene(int contacts, bool several_types, unsigned seed)
       h.age = 2.5e-4 * (0.5 + (k % 5) / 2.0);
       h.sqrt_reduced_mass = std::sqrt(reduced_mass(s.mass[2 * k], s.mass[2 * k + 1]));
       h.slipping = k % 4 == 0 ? 1.0 : 0.0;
-      // the dashpot's kicks of the last update: some reaching into this step's window, some
-      // leaving part of it
-      h.kick_ahead = 0.1 * ((k % 5) - 2);
-      h.kick_behind = 0.07 * ((k % 3) - 1);
     }
     s.slots.push_back(h);
   }
@@ -159,8 +155,6 @@ void check_against_scalar(const Scene &scene, int terms_index, bool update)
         expect_same(b.normal, h.normal, "normal", k);
         EXPECT_EQ(b.age, h.age) << k;
         EXPECT_EQ(b.slipping, h.slipping) << k;
-        EXPECT_EQ(b.kick_ahead, h.kick_ahead) << k;
-        EXPECT_EQ(b.kick_behind, h.kick_behind) << k;
         // (variants without rates keep no reduced mass)
         if (terms.damping || terms.rolling || terms.twisting) {
           EXPECT_EQ(b.sqrt_reduced_mass, h.sqrt_reduced_mass) << k;
@@ -215,19 +209,6 @@ TEST(SsdemBatch, SceneCoversSlidingStickingAndNewContacts)
   EXPECT_GT(fresh, 10);
   EXPECT_GT(sliding, 10);
   EXPECT_GT(sticking, 10);
-  // some contacts are to part within the next drift: their dashpot's kick counts the time
-  // until then (kick_ahead other than 0), which the batch must match too
-  int parting = 0;
-  for (int k = 0; k < 100; k++) {
-    SsdemHistory h = scene.slots[k];
-    SsdemContact c;
-    const int p = std::min(scene.first[k], scene.second[k]);
-    const int n = std::max(scene.first[k], scene.second[k]);
-    ASSERT_TRUE(ssdem_contact_dynamic(SsdemTerms::from_index(1), scene.table[0], scene.sphere(p),
-                                      scene.sphere(n), h, 5e-6, true, c));
-    if (h.kick_ahead != 0.0) parting++;
-  }
-  EXPECT_GT(parting, 2);
   // and the clamp acts on some: tensile without it, zero with it (both types: the second's
   // pairs, without limit_damping, stay tensile in the clamped variant)
   SsdemTerms clamped = SsdemTerms::from_index(15);

@@ -43,23 +43,6 @@ int ContactHistoryStore::append(int i, const double *buf)
   return 1 + n;
 }
 
-int ContactHistoryStore::unpack_widened(int i, const double *buf, int old_values)
-{
-  const int n = static_cast<int>(buf[0]);
-  lists_[i].resize(static_cast<std::size_t>(n) * stride());
-  widen_records(buf + 1, n, 1 + old_values, stride(), lists_[i].data());
-  return 1 + n * (1 + old_values);
-}
-
-void widen_records(const double *from, int records, int old_width, int new_width, double *to)
-{
-  for (int k = records - 1; k >= 0; k--) {    // from the end: from and to may be one array
-    double *record = to + static_cast<std::size_t>(k) * new_width;
-    std::copy_backward(from + k * old_width, from + (k + 1) * old_width, record + old_width);
-    std::fill(record + old_width, record + new_width, 0.0);
-  }
-}
-
 int ContactHistoryStore::max_packed_size(int n) const
 {
   int most = 1;

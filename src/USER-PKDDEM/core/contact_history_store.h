@@ -9,10 +9,6 @@
 
 namespace pkddem {
 
-// Copies `records` records of old_width doubles into records of new_width (>= old_width), each
-// old record the new one's first values, the others 0.
-void widen_records(const double *from, int records, int old_width, int new_width, double *to);
-
 class ContactHistoryStore {
  public:
   explicit ContactHistoryStore(int values_per_contact) : nvalues_(values_per_contact) {}
@@ -37,10 +33,6 @@ class ContactHistoryStore {
   int pack(int i, double *buf) const;
   int unpack(int i, const double *buf);    // returns the number of doubles read
   int append(int i, const double *buf);    // unpack, after i's own entries
-  // unpack from a record whose contacts have old_values (< values_per_contact) values each,
-  // the first ones of today's: the others start at 0 (a restart file written before the
-  // history grew at its end)
-  int unpack_widened(int i, const double *buf, int old_values);
   int max_packed_size(int n) const;        // over particles 0..n-1
 
  private:

@@ -76,7 +76,7 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
                 const SsdemHistory *history, double dt)
 {
   constexpr bool kRates = D || R || T;
-  constexpr bool kHistory = D || F || R || T;    // (SsdemTerms::history)
+  constexpr bool kHistory = F || R || T;
   const int size = b.size;
   // a copy: its pointers then stay in registers, which the stores to b could not otherwise
   // be proven to leave alone
@@ -127,7 +127,7 @@ template <bool D, bool F, bool R, bool T, bool L, bool Update>
 void eval_batch(SsdemBatch &b, const SsdemSphereArrays &spheres, const SsdemParams *params,
                 const SsdemHistory *history, double dt)
 {
-  if constexpr (D || R || T) start_masses(b, spheres, history);    // (rates: with history)
+  if constexpr ((D || R || T) && (F || R || T)) start_masses(b, spheres, history);
   bool uniform = true;
   for (int k = 1; k < b.size; k++) uniform &= b.param[k] == b.param[0];
   // (a run's setup, Update = false, is rare: one loop serves every batch)

@@ -79,11 +79,10 @@ struct SsdemBatch {
   // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
   // contact the one it starts with
   alignas(64) double sqrt_mu_in[kCapacity];
-  // out: the history advanced (variants with history: any term but the spring alone), the force on first (on second:
+  // out: the history advanced (variants with history), the force on first (on second:
   // -force), the torques, the overlap and the elastic energy
   alignas(64) double spring[3][kCapacity], normal[3][kCapacity];
   alignas(64) double age[kCapacity], sqrt_reduced_mass[kCapacity], slipping[kCapacity];
-  alignas(64) double kick_ahead[kCapacity], kick_behind[kCapacity];
   alignas(64) double force[3][kCapacity], torque_first[3][kCapacity], torque_second[3][kCapacity];
   alignas(64) double overlap[kCapacity], energy[kCapacity];
 
@@ -112,8 +111,6 @@ struct SsdemBatch {
     age[k] = h.age;
     sqrt_reduced_mass[k] = h.sqrt_reduced_mass;
     slipping[k] = h.slipping;
-    kick_ahead[k] = h.kick_ahead;
-    kick_behind[k] = h.kick_behind;
   }
   SsdemHistory history(int k) const
   {
@@ -123,8 +120,6 @@ struct SsdemBatch {
     h.age = age[k];
     h.sqrt_reduced_mass = sqrt_reduced_mass[k];
     h.slipping = slipping[k];
-    h.kick_ahead = kick_ahead[k];
-    h.kick_behind = kick_behind[k];
     return h;
   }
   Vec3 force_on_first(int k) const { return lane(force, k); }

@@ -72,8 +72,7 @@ struct SsdemTerms {
   bool rolling = false;      // mur > 0
   bool twisting = false;     // mut > 0
   bool limit_damping = false;    // limit_damping and en < 1: the normal force clamped at 0
-  // (damping too: the dashpot's kick at a contact's last steps depends on the one before)
-  bool history() const { return damping || friction || rolling || twisting; }
+  bool history() const { return friction || rolling || twisting; }
   // (limit_damping counts only with damping: without a dashpot the force is never attractive)
   int index() const
   {
@@ -109,16 +108,7 @@ struct SsdemHistory {
   // 1 if the last update slid (its force sat on the Coulomb limit along S): an evaluation that
   // does not advance the history (a run's setup, single()) then repeats that force
   double slipping = 0.0;
-  // The dashpot's kick at the last update, in steps, less the half step each side of the
-  // step's time that a kick covers mid-contact (ssdem_law): kick_ahead, the time it counted
-  // past the step's time, less 1/2 (> 0: into the next step's window, which that step then
-  // leaves out; < 0: left to it); kick_behind, the time it counted before, less 1/2 (what an
-  // evaluation without update repeats).
-  double kick_ahead = 0.0;
-  double kick_behind = 0.0;
-  static constexpr int size = 11;    // number of doubles, for packing
-  // the records of restart files written before kick_ahead and kick_behind (their prefix)
-  static constexpr int size_without_kick = 9;
+  static constexpr int size = 9;    // number of doubles, for packing
 
   void pack(double *buf) const
   {
@@ -127,8 +117,6 @@ struct SsdemHistory {
     buf[6] = age;
     buf[7] = sqrt_reduced_mass;
     buf[8] = slipping;
-    buf[9] = kick_ahead;
-    buf[10] = kick_behind;
   }
   // the values at buf[at], ... (indexed, not through a pointer to them: the form a vectorised
   // loop over contacts, ssdem_batch.cpp, turns into gathers)
@@ -140,8 +128,6 @@ struct SsdemHistory {
     h.age = buf[at + 6];
     h.sqrt_reduced_mass = buf[at + 7];
     h.slipping = buf[at + 8];
-    h.kick_ahead = buf[at + 9];
-    h.kick_behind = buf[at + 10];
     return h;
   }
   bool in_contact() const { return !is_zero(normal); }
@@ -208,30 +194,16 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
   // count only the time in contact, or the restitution is off by O(zeta h / tau) (2% at
   // h = tau/50 for en = 0.5) depending on where in a step the surfaces meet. The kick of this
   // force covers [t - h/2, t + h/2]; at the first step of a contact it covers instead the time
-  // since the surfaces met (x / |u_n| over the last drift, whose velocity is v), and where the
-  // surfaces are to part within the next drift (whose velocity is extrapolated) the time until
-  // then, which may reach into the next step's window. The contact may still be there at the
-  // next step (this step's own tensile dashpot slows the parting): that step then leaves out
-  // what this one counted (kick_ahead), so that no time is counted twice or lost.
+  // since the surfaces met (x / |u_n| over the last drift, whose velocity is v), at the last
+  // one the time until they part (over the next drift, whose velocity is extrapolated).
   // (the unused side of each select may divide by zero: its inf or NaN is discarded)
-  // (both in steps, less the half step each side of t: 0 mid-contact)
-  double behind = 0.0, ahead = 0.0;
   double dashpot_weight = 1.0;
   if constexpr (Damping) {
     const double approach = -un_drift * dt;                      // over the last drift
     const double recession = (2.0 * un_pred - un_drift) * dt;    // over the next one
-    // (a fresh contact whose overlap is the approach to rounding met at the last step's time,
-    // missed there by rounding: a whole step; one deeper overlapped before, unseen: a run's
-    // first step, whose setup counted [t - h, t - h/2])
-    const double since_first_met =
-        select(approach > overlap, overlap / approach,
-               select(approach > (1.0 - 1e-9) * overlap, 1.0, 0.5));
-    // a contact's later steps: what the last update left of this window (at an update), or
-    // what the last update counted (an evaluation that repeats it, to the bit)
-    const double behind_last = update_history ? -history.kick_ahead : history.kick_behind;
-    behind = select(history.in_contact(), behind_last, since_first_met - 0.5);
-    ahead = select(recession > overlap, overlap / recession - 0.5, 0.0);
-    dashpot_weight = (0.5 + behind) + (0.5 + ahead);
+    const double since_met = select(approach > overlap, overlap / approach, 0.5);
+    const double until_parted = select(recession > overlap, overlap / recession, 0.5);
+    dashpot_weight = since_met + until_parted;
   }
 
   double fn = c.kn * overlap;
@@ -284,10 +256,6 @@ PKDDEM_HOT_INLINE void ssdem_law(const SsdemParams &c, const SsdemFrame &f, Ssde
     history.normal = nhat;
     history.age += dt;
     history.sqrt_reduced_mass = sqrt_mu;
-    if constexpr (Damping) {
-      history.kick_ahead = ahead;
-      history.kick_behind = behind;
-    }
   }
 
   if constexpr (Rolling || Twisting) {
