@@ -307,12 +307,33 @@ void FixWallPkd::post_force(int)
   contacts(true);
 }
 
+// A contact's force and torque on atom i, and what the atom exerts on the wall in the fix's
+// totals: the opposite force at the contact point (at lever `arm` from the wall's origin) and
+// the couple, and one more contact.
+void FixWallPkd::apply_contact(int i, const SsdemContact &c, const Vec3 &arm)
+{
+  double **f = atom->f, **torque = atom->torque;
+  f[i][0] += c.force.x;
+  f[i][1] += c.force.y;
+  f[i][2] += c.force.z;
+  torque[i][0] += c.torque_p.x;
+  torque[i][1] += c.torque_p.y;
+  torque[i][2] += c.torque_p.z;
+  const Vec3 wall_torque = cross(arm, -c.force) + c.torque_n;
+  totals_local[0] -= c.force.x;
+  totals_local[1] -= c.force.y;
+  totals_local[2] -= c.force.z;
+  totals_local[3] += wall_torque.x;
+  totals_local[4] += wall_torque.y;
+  totals_local[5] += wall_torque.z;
+  totals_local[6] += 1.0;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixWallPkd::contacts(bool advance)
 {
   double **x = atom->x;
-  double **f = atom->f, **torque = atom->torque;
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
   const int nlocal = atom->nlocal, ntypes1 = atom->ntypes + 1;
@@ -358,21 +379,7 @@ void FixWallPkd::contacts(bool advance)
                                          touch.overlap, wall_v, spin, h, dt, advance, c);
       if (advance) h.pack(slot);
 
-      f[i][0] += c.force.x;
-      f[i][1] += c.force.y;
-      f[i][2] += c.force.z;
-      torque[i][0] += c.torque_p.x;
-      torque[i][1] += c.torque_p.y;
-      torque[i][2] += c.torque_p.z;
-      // on the wall: the opposite force at the contact point, and the couple
-      const Vec3 wall_torque = cross(touch.point - now.origin, -c.force) + c.torque_n;
-      totals_local[0] -= c.force.x;
-      totals_local[1] -= c.force.y;
-      totals_local[2] -= c.force.z;
-      totals_local[3] += wall_torque.x;
-      totals_local[4] += wall_torque.y;
-      totals_local[5] += wall_torque.z;
-      totals_local[6] += 1.0;
+      apply_contact(i, c, touch.point - now.origin);
     }
   }
 }
@@ -382,7 +389,6 @@ void FixWallPkd::contacts(bool advance)
 void FixWallPkd::mesh_contacts(bool advance)
 {
   double **x = atom->x;
-  double **f = atom->f, **torque = atom->torque;
   const double *radius = atom->radius;
   const int *mask = atom->mask, *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -427,20 +433,7 @@ void FixWallPkd::mesh_contacts(bool advance)
                                          wall_v, no_spin, h, dt, advance, c);
       if (advance) h.pack(slot);
 
-      f[i][0] += c.force.x;
-      f[i][1] += c.force.y;
-      f[i][2] += c.force.z;
-      torque[i][0] += c.torque_p.x;
-      torque[i][1] += c.torque_p.y;
-      torque[i][2] += c.torque_p.z;
-      const Vec3 wall_torque = cross(point - now.origin, -c.force) + c.torque_n;
-      totals_local[0] -= c.force.x;
-      totals_local[1] -= c.force.y;
-      totals_local[2] -= c.force.z;
-      totals_local[3] += wall_torque.x;
-      totals_local[4] += wall_torque.y;
-      totals_local[5] += wall_torque.z;
-      totals_local[6] += 1.0;
+      apply_contact(i, c, point - now.origin);
     }
   }
 }

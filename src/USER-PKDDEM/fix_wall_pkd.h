@@ -86,6 +86,7 @@ class FixWallPkd : public Fix {
   void parse_inline(int narg, char **arg);
   void contacts(bool advance);
   void mesh_contacts(bool advance);
+  void apply_contact(int i, const pkddem::SsdemContact &c, const pkddem::Vec3 &arm);
   std::string describe_mesh() const;
 };
 
