@@ -7,6 +7,7 @@ examples/sampler/README.md (under a minute serial on an idle core, 3-4 when the 
 shared)."""
 
 import functools
+import math
 import re
 import shutil
 from pathlib import Path
@@ -180,6 +181,77 @@ def horn_shot_at_300_m_per_s():
     return f"{r['mass_in_horn'] * 1000:.2f} g in the horn after 0.3 ms, max overlap {omax:.4f}"
 
 
+def _horn_stl(sides=256):
+    """The horn of in.horn (Rh 0.03 m, Lh 0.1 m) as make_horn_stl.py writes it, in WORK."""
+    import sys
+    sys.path.insert(0, str(SAMPLER))
+    import make_horn_stl
+    WORK.mkdir(parents=True, exist_ok=True)
+    path = WORK / make_horn_stl.default_name(0.03, 0.1, sides)
+    make_horn_stl.write_horn_stl(path, 0.03, 0.1, sides)
+    return path, make_horn_stl.faceting_error(0.03, sides)
+
+
+def horn_mesh_presses_as_the_analytic_horn():
+    """A 5 mm grain pressed 10 um into the horn's wall from inside (at rest: spring only), at
+    angles on a facet's edge, mid-facet and between, and heights inside a ring of facets and on
+    a ring's edge: the STL mesh of make_horn_stl.py (256 sides) pushes it as the analytic
+    cylinder-finite does, to kn times the faceting error Rh (1 - cos(pi/256)) = 2.3 um in
+    magnitude (a quarter of the force: the check sees an error of that size) and pi/256 in
+    direction."""
+    stl, err = _horn_stl()
+    rh, rad, kn, delta = 0.03, 0.0025, 1.0e5, 1.0e-5
+    # (a fraction of a facet's angle, z): z = 0.002 is a ring's edge. Not the vertex where a
+    # ring's edge crosses a facet's edge (phi 0, z 0.002): there the mesh gives two contacts
+    # (2.04 kn delta), a double count in mesh_surface reported with this test
+    spots = [(0.0, 0.0), (0.5, 0.0), (0.3, 0.0), (0.5, 0.002), (0.3, 0.002)]
+    body = ""
+    for k, (phi_frac, z) in enumerate(spots):
+        phi = 2 * math.pi / 256 * phi_frac
+        rc = rh - rad + delta
+        body += (f"set atom 1 x {rc * math.cos(phi)!r} y {rc * math.sin(phi)!r} z {z!r}\n"
+                 "run 0 post no\n" +
+                 "".join(f'print "PKD f{k}_{c} $(f_horn[{c + 1}]:%.17g)"\n' for c in range(3)))
+    forces = {}
+    for kind, wall in (("analytic", "cylinder-finite origin 0 0 0 orient 0 0 1 radius 0.03 "
+                                    "length 0.1"),
+                       ("mesh", f"stl {stl}")):
+        deck = ("units si\natom_style sphere\nboundary f f f\ncomm_modify vel yes\n"
+                "region box block -0.04 0.04 -0.04 0.04 -0.06 0.06\ncreate_box 1 box\n"
+                "create_atoms 1 single 0 0 0 units box\n"
+                "set atom 1 diameter 0.005 density 2500\n"
+                f"pair_style ssdem\npair_coeff * * kn {kn!r} en 0.5 et 0.5 mus 0.4\n"
+                f"fix horn all wall/pkd {wall}\nfix move all nve/sphere\ntimestep 1e-7\n"
+                + body)
+        r = pkdtest.run(deck, f"sampler/horn_press_{kind}", timeout=120)
+        forces[kind] = [[r[f"f{k}_{c}"] for c in range(3)] for k in range(len(spots))]
+    worst_mag = worst_ang = 0.0
+    for k, spot in enumerate(spots):
+        fa, fm = forces["analytic"][k], forces["mesh"][k]
+        na, nm = pkdtest.norm(fa), pkdtest.norm(fm)
+        assert abs(na - kn * delta) < 1e-6 * kn * delta, (spot, fa)     # the analytic horn
+        assert abs(nm - na) <= kn * err * 1.01, (spot, fm, fa, kn * err)
+        ang = math.acos(min(1.0, pkdtest.dot(fa, fm) / (na * nm)))
+        assert ang <= math.pi / 256 * 1.01, (spot, ang)
+        worst_mag, worst_ang = max(worst_mag, abs(nm - na) / na), max(worst_ang, ang)
+    return (f"largest force difference {worst_mag:.3f} of kn delta (bound {err / delta:.3f}), "
+            f"direction {worst_ang:.1e} rad (bound {math.pi / 256:.1e})")
+
+
+def horn_shot_with_the_mesh_horn():
+    """in.horn with horn_mesh: the shot runs with the STL horn and keeps its balances."""
+    target(v=300, Rc=0.04, Hc=0.05)
+    stl, _ = _horn_stl()
+    dest = WORK / "horn_mesh" / stl.name
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy(stl, dest)
+    r = run("in.horn", "horn_mesh", tend=0.0003, tag="horn_mesh", horn_mesh=256)
+    omax = check_run(r, r.workdir / "overlap.horn.horn_mesh.dat")
+    assert r["mass_in_horn"] > 0, r["mass_in_horn"]
+    return (f"{r['mass_in_horn'] * 1000:.2f} g in the mesh horn after 0.3 ms, "
+            f"max overlap {omax:.4f}")
+
+
 if __name__ == "__main__":
     if WORK.exists():
         shutil.rmtree(WORK)
@@ -187,4 +259,5 @@ if __name__ == "__main__":
                   disk_impact_conserves_mass_and_momentum, sphere_impact_conserves_mass_and_momentum,
                   momentum_is_kept_at_en_05_and_mus_01,
                   cone_ejects_no_less_than_disk_and_sphere, microgravity_ejects_more,
-                  horn_shot_at_300_m_per_s])
+                  horn_shot_at_300_m_per_s, horn_mesh_presses_as_the_analytic_horn,
+                  horn_shot_with_the_mesh_horn])
