@@ -68,8 +68,10 @@
 #endif
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -270,18 +272,27 @@ inline void remove_local_atom(LAMMPS *lmp, int i)
   atom->nlocal--;
 }
 
-// error->one, whose message LAMMPS prints only on a rank with a screen (rank 0): a rank without
-// one writes it to stderr first, so that it is not lost when the job aborts.
+// error->one, whose message a rank without a screen would not print: such a rank writes it to
+// stderr. On any rank but 0 the message is then flushed and given a moment to reach the
+// launcher before the abort tears the job down (without the wait MPICH lost it in about 1 run
+// in 20 under load).
 template <typename... Args>
 [[noreturn]] void error_one(LAMMPS *lmp, const std::string &file, int line,
                             const std::string &format, Args &&...args)
 {
   const std::string message = fmt::format(runtime_format(format), std::forward<Args>(args)...);
-  if (!lmp->screen) {
-    fprintf(stderr, "ERROR on proc %d: %s\n", lmp->comm->me, message.c_str());
-    fflush(stderr);
+  if (!lmp->screen) fprintf(stderr, "ERROR on proc %d: %s\n", lmp->comm->me, message.c_str());
+  try {
+    lmp->error->one(file, line, message);
+  } catch (...) {
+    if (lmp->comm->me != 0) {
+      if (lmp->screen) fflush(lmp->screen);
+      fflush(stdout);
+      fflush(stderr);
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    throw;
   }
-  lmp->error->one(file, line, message);
 }
 
 }    // namespace pkdcompat
