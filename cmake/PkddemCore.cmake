@@ -17,7 +17,8 @@ function(pkddem_add_core target src)
     ${core}/hsdem_drift.cpp
     ${core}/wall_geometry.cpp
     ${core}/wall_spec.cpp
-    ${core}/mesh_surface.cpp)
+    ${core}/mesh_surface.cpp
+    ${core}/wall_tessellation.cpp)
   target_include_directories(${target} PUBLIC "${src}/USER-PKDDEM")
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   # Vectorised kernels: no errno from sqrt and no FP traps (nothing reads either), so loops
