@@ -1,5 +1,16 @@
 """Helpers shared by the benchmark scripts in bench/ (import with bench/ on sys.path)."""
 
+import hashlib
+import os
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 
 def cpu_name():
     """The CPU model from /proc/cpuinfo, for the results' headers."""
@@ -25,3 +36,112 @@ def run_on_own_core(run, min_cpu, describe, tries=3):
         if not busy:
             break
     return t
+
+
+def run_timed(cmd, cwd, env=None, idle=0.0):
+    """Runs one engine; returns the process's CPU use, %: its CPU time over its wall time less
+    `idle`, the engine's idle start-up (LIGGGHTS: Open MPI's singleton start, ~0.4 s; measured
+    by startup_idle())."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.time()
+    proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True,
+                          stdin=subprocess.DEVNULL)
+    wall = time.time() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        sys.exit(f"failed ({proc.returncode}): {' '.join(map(str, cmd))}\n"
+                 f"{(proc.stdout + proc.stderr)[-3000:]}")
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return 100.0 * cpu / max(wall - idle, cpu, 1e-9) if idle else 100.0 * cpu / wall
+
+
+def startup_idle(binary, workdir, env):
+    """Wall time less CPU time of `binary` (LIGGGHTS) on an empty deck (the smallest of 3): the
+    idle part of its start-up, taken off each timed run's wall time for its CPU use."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    (workdir / "in.empty").write_text("units si\natom_style sphere\n")
+    idle = []
+    for _ in range(3):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.time()
+        subprocess.run([str(binary), "-in", "in.empty", "-log", "none", "-screen", "none"],
+                       cwd=workdir, env=env, capture_output=True, stdin=subprocess.DEVNULL,
+                       check=True)
+        wall = time.time() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        idle.append(wall - (r1.ru_utime - r0.ru_utime) - (r1.ru_stime - r0.ru_stime))
+    return max(0.0, min(idle))
+
+
+LOOP_TIME = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def loop_breakdown(text):
+    """The last run with steps > 0 of a LAMMPS or LIGGGHTS log: {loop, ranks, steps, atoms} and
+    the seconds of each section of its breakdown (LAMMPS: Pair Neigh Comm Output Modify Other,
+    the avg column; LIGGGHTS 3.8: Pair Neigh Comm Outpt Other, where Other holds the fixes)."""
+    loops = [m for m in LOOP_TIME.finditer(text) if int(m.group(3)) > 0]
+    if not loops:
+        raise ValueError("no Loop time in log")
+    m = loops[-1]
+    out = {"loop": float(m.group(1)), "ranks": int(m.group(2)), "steps": int(m.group(3)),
+           "atoms": int(m.group(4))}
+    rest = text[m.end():]
+    for name, sec in re.findall(r"^(\w+)\s*\|\s*\S+\s*\|\s*(\S+)\s*\|", rest, re.M):
+        out.setdefault(name.lower(), float(sec))      # LAMMPS: min | avg | max | ...
+    for name, sec in re.findall(r"^(\w+)\s+time \(%\) = (\S+)", rest, re.M):
+        out.setdefault(name.lower(), float(sec))      # LIGGGHTS: Name time (%) = s (pct)
+    cpu = re.search(r"^(\S+)% CPU use", rest, re.M)
+    out["cpu"] = float(cpu.group(1)) if cpu else float("nan")
+    return out
+
+
+def best_and_median(values):
+    """(best, median) of repeated timings."""
+    return min(values), statistics.median(values)
+
+
+def git_commit(root):
+    """The short commit of the checkout at root, for the results' headers."""
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root, text=True,
+                              capture_output=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def plugin_snapshot(root, snap_dir, plugin="pkddemplugin.so"):
+    """A copy of root/build/<plugin> taken now, under the build lock (or, if the lock does not
+    come within a minute, once the library has been left untouched for a minute), so that one
+    build measures everything even if build/ is rebuilt meanwhile. Returns (lmp, env, info):
+    the wheel's lmp executable, the environment bin/pkddem-env would set with the copy as the
+    only plugin folder, and {"built": UTC time of the library, "md5": its md5}."""
+    root, snap_dir = Path(root), Path(snap_dir)
+    snap_dir.mkdir(parents=True, exist_ok=True)
+    src, dest = root / "build" / plugin, snap_dir / plugin
+    locked = subprocess.run(["flock", "-w", "60", "/tmp/pkddem-build.lock", "cp", "-p", str(src),
+                             str(dest)]).returncode == 0
+    while not locked:
+        if time.time() - src.stat().st_mtime > 60:
+            shutil.copy2(src, dest)
+            if src.stat().st_mtime == dest.stat().st_mtime:
+                break
+        time.sleep(10)
+    exe = sorted(root.glob(".venv/lib/python3*/site-packages/lammps/lmp"))[0]
+    env = dict(os.environ)
+    env["LD_LIBRARY_PATH"] = str(root / ".venv" / "lib") + (
+        ":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
+    env["LAMMPS_PLUGIN_PATH"] = str(snap_dir)
+    env["LAMMPS_POTENTIALS"] = str(root / "potentials")
+    env["OMP_NUM_THREADS"] = "1"
+    info = {"built": time.strftime("%Y-%m-%d %H:%M", time.gmtime(dest.stat().st_mtime)),
+            "md5": hashlib.md5(dest.read_bytes()).hexdigest()}
+    return exe, env, info
+
+
+def src_dirty(root):
+    """Whether the checkout's src/ has uncommitted changes (a build of it is not its commit's)."""
+    out = subprocess.run(["git", "-C", str(root), "status", "--porcelain",
+                          "--untracked-files=no", "src"], capture_output=True, text=True).stdout
+    return bool(out.strip())

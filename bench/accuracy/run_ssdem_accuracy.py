@@ -37,7 +37,6 @@ import argparse
 import math
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -50,7 +49,7 @@ HERE = Path(__file__).resolve().parent
 BENCH = HERE.parent
 ROOT = BENCH.parent
 sys.path.insert(0, str(BENCH))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, plugin_snapshot  # noqa: E402
 import run_ssdem_bench  # noqa: E402  (the head-on restitution measurement)
 
 LMP = ROOT / "bin" / "lmp"
@@ -134,34 +133,16 @@ def lammps(deck, name, params=None, variables=None):
 
 
 def use_plugin_snapshot():
-    """Runs every deck (and run_ssdem_bench's) with a copy of build/pkddemplugin.so taken now,
-    under the build lock, so that one build measures everything even if build/ is rebuilt
+    """Runs every deck (and run_ssdem_bench's) with a copy of build/pkddemplugin.so taken now
+    (benchlib.plugin_snapshot), so that one build measures everything even if build/ is rebuilt
     meanwhile. Returns the copy's path."""
-    snap = WORK / "plugin"
-    snap.mkdir(parents=True, exist_ok=True)
-    src = ROOT / "build" / PLUGIN
-    # under the lock if it comes within a minute (other builds may hold it long); else a
-    # copy of a library left untouched for a minute (not being linked now)
-    locked = subprocess.run(["flock", "-w", "60", "/tmp/pkddem-build.lock", "cp", str(src),
-                             str(snap / PLUGIN)]).returncode == 0
-    while not locked:
-        age = time.time() - src.stat().st_mtime
-        if age > 60:
-            shutil.copy2(src, snap / PLUGIN)
-            if src.stat().st_mtime == os.stat(snap / PLUGIN).st_mtime:
-                break
-        time.sleep(10)
-    exe = sorted(ROOT.glob(".venv/lib/python3*/site-packages/lammps/lmp"))[0]
-    # what bin/pkddem-env sets, with the copy as the only plugin folder
-    os.environ["LD_LIBRARY_PATH"] = str(ROOT / ".venv" / "lib") + (
-        ":" + os.environ["LD_LIBRARY_PATH"] if os.environ.get("LD_LIBRARY_PATH") else "")
-    os.environ["LAMMPS_PLUGIN_PATH"] = str(snap)
-    os.environ["LAMMPS_POTENTIALS"] = str(ROOT / "potentials")
-    os.environ["OMP_NUM_THREADS"] = "1"
     global LMP
+    exe, env, _ = plugin_snapshot(ROOT, WORK / "plugin", PLUGIN)
+    os.environ.update({k: env[k] for k in ("LD_LIBRARY_PATH", "LAMMPS_PLUGIN_PATH",
+                                           "LAMMPS_POTENTIALS", "OMP_NUM_THREADS")})
     LMP = exe
     run_ssdem_bench.LMP = exe
-    return snap / PLUGIN
+    return WORK / "plugin" / PLUGIN
 
 
 def one_sphere(surface, name, h, duration, every=1, **params):

@@ -42,7 +42,6 @@ import math
 import os
 import random
 import re
-import resource
 import subprocess
 import sys
 import time
@@ -54,7 +53,8 @@ import pkdtest  # noqa: E402
 import test_liggghts as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name, run_on_own_core  # noqa: E402
+from benchlib import cpu_name, run_on_own_core, run_timed  # noqa: E402
+from benchlib import startup_idle as benchlib_startup_idle  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
 BED_DECK = ROOT / "bench" / "ssdem_bed" / "in.bed"
@@ -190,39 +190,9 @@ def parse_log(text, engine):
     return out
 
 
-def run_timed(cmd, cwd, env=None, idle=0.0):
-    """Runs one engine; returns the process's CPU use, %: its CPU time over its wall time less
-    `idle`, the engine's idle start-up (LIGGGHTS: Open MPI's singleton start, ~0.4 s; measured
-    by startup_idle())."""
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.time()
-    proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True,
-                          stdin=subprocess.DEVNULL)
-    wall = time.time() - t0
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if proc.returncode != 0:
-        sys.exit(f"failed ({proc.returncode}): {' '.join(map(str, cmd))}\n"
-                 f"{(proc.stdout + proc.stderr)[-3000:]}")
-    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-    return 100.0 * cpu / max(wall - idle, cpu, 1e-9) if idle else 100.0 * cpu / wall
-
-
 def startup_idle():
-    """Wall time less CPU time of LIGGGHTS on an empty deck (the smallest of 3): the idle part of
-    its start-up, taken off each timed run's wall time for its CPU use."""
-    WORKDIR.mkdir(parents=True, exist_ok=True)
-    (WORKDIR / "in.empty").write_text("units si\natom_style sphere\n")
-    idle = []
-    for _ in range(3):
-        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.time()
-        subprocess.run([str(LIGGGHTS), "-in", "in.empty", "-log", "none", "-screen", "none"],
-                       cwd=WORKDIR, env=tl.liggghts_env(), capture_output=True,
-                       stdin=subprocess.DEVNULL, check=True)
-        wall = time.time() - t0
-        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        idle.append(wall - (r1.ru_utime - r0.ru_utime) - (r1.ru_stime - r0.ru_stime))
-    return max(0.0, min(idle))
+    """The idle part of LIGGGHTS's start-up (benchlib.startup_idle on this script's folder)."""
+    return benchlib_startup_idle(LIGGGHTS, WORKDIR, tl.liggghts_env())
 
 
 def run_config(cfg, rep, args):
