@@ -201,10 +201,11 @@ def horn_mesh_presses_as_the_analytic_horn():
     direction."""
     stl, err = _horn_stl()
     rh, rad, kn, delta = 0.03, 0.0025, 1.0e5, 1.0e-5
-    # (a fraction of a facet's angle, z): z = 0.002 is a ring's edge. Not the vertex where a
-    # ring's edge crosses a facet's edge (phi 0, z 0.002): there the mesh gives two contacts
-    # (2.04 kn delta), a double count in mesh_surface reported with this test
-    spots = [(0.0, 0.0), (0.5, 0.0), (0.3, 0.0), (0.5, 0.002), (0.3, 0.002)]
+    # (a fraction of a facet's angle, z): z = 0.002 is a ring's edge, z = 0.05 the rim; (0,
+    # 0.002) and (0, 0.05) are vertices where a ring's edge meets the edge between two sides
+    # (both ring edges there touch the grain: one smooth surface, one contact)
+    spots = [(0.0, 0.0), (0.5, 0.0), (0.3, 0.0), (0.5, 0.002), (0.3, 0.002), (0.0, 0.002),
+             (0.0, 0.05)]
     body = ""
     for k, (phi_frac, z) in enumerate(spots):
         phi = 2 * math.pi / 256 * phi_frac

@@ -305,6 +305,34 @@ TEST(MeshSurface, FacetedCylinderIsTheCylinderWithinFacetingError)
   ASSERT_EQ(found.size(), 1u);
 }
 
+// An open cylinder cut into rings (as examples/sampler's horn): from inside, a sphere whose
+// centre lies on the radial line through a vertex where a ring's edge meets a side's edge
+// touches the two ring edges that end there (both pass the edge rule, 360/n degrees apart):
+// one smooth surface, so one contact, there and at the rim, as anywhere else on the side.
+TEST(MeshSurface, RingEdgesOfASmoothSideAreOneContact)
+{
+  const int n = 64, rings = 4;
+  const double R = 1.0, L = 2.0, r = 0.1, depth = 0.01;
+  std::vector<Tri> t;
+  auto at = [&](int k, int ring) {
+    const double phi = 2.0 * kPi * k / n;
+    return Vec3{R * std::cos(phi), R * std::sin(phi), -0.5 * L + L * ring / rings};
+  };
+  for (int ring = 0; ring < rings; ring++)
+    for (int k = 0; k < n; k++) quad(t, at(k, ring), at(k + 1, ring), at(k + 1, ring + 1), at(k, ring + 1));
+  const MeshSurface m = mesh_of(t);
+  std::vector<MeshContact> found;
+  for (int ring = 0; ring <= rings; ring++) {
+    const Vec3 v = at(3, ring);
+    const double s = (R - r + depth) / R;
+    const Vec3 c{s * v.x, s * v.y, v.z};
+    m.contacts(c, r, found);
+    ASSERT_EQ(found.size(), 1u) << "ring " << ring;
+    // on the sides' planes, which lie R (1 - cos(pi/n)) inside the vertex
+    EXPECT_NEAR(found[0].overlap, r - (r - depth) * std::cos(kPi / n), 1e-12) << "ring " << ring;
+  }
+}
+
 TEST(MeshSurface, GridSearchFindsWhatBruteForceFinds)
 {
   std::mt19937_64 rng(3);

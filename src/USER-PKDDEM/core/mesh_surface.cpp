@@ -350,15 +350,14 @@ void MeshSurface::resolve(const Vec3 &centre, double radius, bool dedup,
     out.push_back(c);
   }
   if (!dedup) return;
-  // faces of one smooth patch (facets sharing a vertex, normals within smooth_angle): one
-  // contact, the deepest. A sphere inside a faceted cylinder, where two facets meet at a
-  // concave crease of a few degrees, touches both: it is one surface there.
+  // contacts of one smooth patch (features sharing a vertex, normals within smooth_angle):
+  // one contact, the deepest. A sphere inside a faceted cylinder, where two facets meet at a
+  // concave crease of a few degrees, touches both faces; centred where a ring's edge meets the
+  // crease, it touches both ring edges there: it is one surface at either place.
   const double smooth_cos = std::cos(smooth_angle_);
   for (std::size_t i = 0; i < out.size(); i++) {
-    if (out[i].feature.kind != MeshFeatureKind::Face) continue;
     for (std::size_t j = i + 1; j < out.size();) {
-      if (out[j].feature.kind == MeshFeatureKind::Face &&
-          dot(out[i].normal, out[j].normal) > smooth_cos &&
+      if (dot(out[i].normal, out[j].normal) > smooth_cos &&
           adjacent(out[i].feature, out[j].feature)) {
         if (out[j].overlap > out[i].overlap) out[i] = out[j];
         out.erase(out.begin() + j);

@@ -12,10 +12,11 @@
 //           (c - p).t_F <= eps, t_F the in-plane direction normal to the edge into facet F;
 //   vertex: (c - v).e <= eps for every mesh edge e leaving v, and no facet at v has the
 //           centre in its interior.
-// The same edge or vertex found through several facets counts once. Face contacts of one
-// smooth patch (facets sharing a vertex whose normals differ by less than the smooth angle,
-// 30 degrees unless set) count once, the deepest: a sphere inside a faceted cylinder touches
-// two facets where they meet at a shallow concave crease. So a flat mesh gives exactly the
+// The same edge or vertex found through several facets counts once. Contacts of one smooth
+// patch (on features sharing a vertex, their normals less than the smooth angle apart, 30
+// degrees unless set) count once, the deepest: a sphere inside a faceted cylinder touches
+// two facets where they meet at a shallow concave crease, and two ring edges where a ring of
+// facets meets the crease. So a flat mesh gives exactly the
 // plane's contact (one, along its normal); a convex ridge one edge contact; a concave corner
 // sharper than the smooth angle one contact per face. eps is round-off (1e-12 of the mesh's
 // size); the face/edge and edge/vertex decisions read the same numbers, and a vertex yields
