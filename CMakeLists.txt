@@ -34,7 +34,8 @@ add_library(pkddemplugin MODULE
   src/USER-PKDDEM/fix_ssdem_state.cpp
   src/USER-PKDDEM/fix_wall_pkd.cpp
   src/USER-PKDDEM/fix_hsdem.cpp
-  src/USER-PKDDEM/fix_gravity_tree.cpp)
+  src/USER-PKDDEM/fix_gravity_tree.cpp
+  src/USER-PKDDEM/compute_wall_pkd_atom.cpp)
 set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)

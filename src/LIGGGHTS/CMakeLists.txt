@@ -33,7 +33,8 @@ add_executable(pkddem-liggghts
   ${PKDDEM_SRC}/USER-PKDDEM/fix_ssdem_state.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/fix_wall_pkd.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/fix_gravity_tree.cpp
-  ${PKDDEM_SRC}/USER-PKDDEM/fix_hsdem.cpp)
+  ${PKDDEM_SRC}/USER-PKDDEM/fix_hsdem.cpp
+  ${PKDDEM_SRC}/USER-PKDDEM/compute_wall_pkd_atom.cpp)
 target_include_directories(pkddem-liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
 target_compile_definitions(pkddem-liggghts PRIVATE PKDDEM_LIGGGHTS=1

@@ -3,6 +3,7 @@
    instance from the command line (every LIGGGHTS option passes through), adds pkddem's
    creators to those maps and runs the input script, as /usr/bin/liggghts does. */
 
+#include "compute_wall_pkd_atom.h"
 #include "fix_gravity_tree.h"
 #include "fix_hsdem.h"
 #include "fix_ssdem_state.h"
@@ -34,6 +35,13 @@ template <FixMap *Modify::*Member> struct FixMapAccess {
   friend FixMap *&fix_map_of(Modify &m) { return m.*Member; }
 };
 template struct FixMapAccess<&Modify::fix_map>;
+// and Modify::compute_map, the same way
+using ComputeMap = std::map<std::string, Compute *(*) (LAMMPS *, int, int, char **)>;
+ComputeMap *&compute_map_of(Modify &);
+template <ComputeMap *Modify::*Member> struct ComputeMapAccess {
+  friend ComputeMap *&compute_map_of(Modify &m) { return m.*Member; }
+};
+template struct ComputeMapAccess<&Modify::compute_map>;
 
 static void register_styles(LAMMPS *lmp)
 {
@@ -43,6 +51,7 @@ static void register_styles(LAMMPS *lmp)
   fixes["wall/pkd"] = &FixWallPkd::creator;
   fixes["gravity/tree"] = &FixGravityTree::creator;
   fixes["hsdem"] = &FixHsdem::creator;
+  (*compute_map_of(*lmp->modify))["wall/pkd/atom"] = &ComputeWallPkdAtom::creator;
 }
 
 int main(int argc, char **argv)
@@ -53,7 +62,7 @@ int main(int argc, char **argv)
   int me = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) {
-    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree, fix hsdem\n";
+    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree, fix hsdem, compute wall/pkd/atom\n";
     if (lmp->screen) std::fputs(line, lmp->screen);
     if (lmp->logfile) std::fputs(line, lmp->logfile);
   }

@@ -8,10 +8,12 @@
 #include "pkddem_citations.h"
 
 #include "core/keyword_list.h"
+#include "core/wall_tessellation.h"
 
 #include "engine_compat.h"
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -19,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -43,7 +46,7 @@ static std::vector<std::string> fix_wall_types()
 // material and display keywords; the triangles are its geometry.
 static std::vector<std::string> stl_keywords()
 {
-  std::vector<std::string> valid = {"scale", "origin"};
+  std::vector<std::string> valid = {"scale", "origin", "smooth-angle"};
   for (const pkddem::WallKeyword &k : pkddem::wall_keywords())
     if (k.kind != pkddem::WallKeywordKind::Geometry && std::string(k.name) != "ang-speed")
       valid.emplace_back(k.name);
@@ -54,6 +57,7 @@ static std::vector<std::string> stl_keywords()
    fix ID group wall/pkd TYPE geometry... [motion...] [material...] [transparency T]
    fix ID group wall/pkd stl FILE [scale s] [origin x y z] [motion...] [material...]
    fix ID group wall/pkd file WALLS_FILE
+   each followed (or interleaved) by the fix's own keyword: [vtk N FILE]
 ------------------------------------------------------------------------- */
 
 FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
@@ -69,6 +73,29 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   if (std::find(types.begin(), types.end(), arg[3]) == types.end())
     error->all(FLERR, "Fix wall/pkd: unknown wall type {}; valid wall types: {}", arg[3],
                pkddem::keyword_list(types));
+  // the fix's own keywords are taken out before the walls' words are read (an stl or wall
+  // file's name stays, whatever it is)
+  std::vector<char *> wall_args(arg, arg + 4);
+  int k = 4;
+  if (narg > 4 && (strcmp(arg[3], "stl") == 0 || strcmp(arg[3], "file") == 0))
+    wall_args.push_back(arg[k++]);
+  for (; k < narg; k++) {
+    if (strcmp(arg[k], "vtk") != 0) {
+      wall_args.push_back(arg[k]);
+      continue;
+    }
+    if (k + 2 >= narg) error->all(FLERR, "Fix wall/pkd: vtk needs N (steps) and FILE");
+    char *end = nullptr;
+    const long every = std::strtol(arg[k + 1], &end, 10);
+    if (end == arg[k + 1] || *end != '\0' || every <= 0 || every > 1000000000L)
+      error->all(FLERR, "Fix wall/pkd: vtk N must be a positive whole number of steps, not {}",
+                 arg[k + 1]);
+    vtk_every = static_cast<int>(every);
+    vtk_file = arg[k + 2];
+    k += 2;
+  }
+  narg = static_cast<int>(wall_args.size());
+  arg = wall_args.data();
   if (strcmp(arg[3], "file") == 0) {
     if (narg != 5) error->all(FLERR, "Fix wall/pkd: file takes one argument, the wall file");
     std::string problem;
@@ -80,11 +107,17 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   }
 
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = kOutputColumns;
+  array_flag = 1;
+  output_rows = mesh ? 1 : static_cast<int>(walls.size());
+  size_array_rows = output_rows;
+  size_array_cols = kOutputColumns;
   global_freq = 1;
   extvector = 1;
+  extarray = 1;
   restart_peratom = 1;
   create_attribute = 1;
+  if (vtk_every > 0) nevery = vtk_every;
   history_size = mesh ? pkddem::kMeshSlotsPerAtom * pkddem::kMeshSlotDoubles
                       : static_cast<int>(walls.size()) * SsdemHistory::size;
   pkdcompat::set_maxexchange(this, comm, history_size);
@@ -94,8 +127,9 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   // atoms are initialised here instead (as fix PKDDEM/SSDEM/STATE's)
   just_created = 0;
 #endif
-  std::fill(totals_local, totals_local + 7, 0.0);
-  std::fill(totals, totals + 7, 0.0);
+  rows_local.assign(static_cast<std::size_t>(output_rows) * kOutputColumns, 0.0);
+  rows = rows_local;
+  std::fill(totals, totals + kOutputColumns, 0.0);
 
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
@@ -108,6 +142,7 @@ FixWallPkd::~FixWallPkd()
   atom->delete_callback(id, pkdcompat::ATOM_GROW);
   atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   memory->destroy(history);
+  memory->destroy(atom_out);
 }
 
 void FixWallPkd::parse_inline(int narg, char **arg)
@@ -120,6 +155,7 @@ void FixWallPkd::parse_inline(int narg, char **arg)
     const std::string path = words[0];
     double scale = 1.0;
     Vec3 shift{};
+    double smooth_angle_deg = 30.0;
     std::vector<std::string> rest = {"type", "plane"};
     for (std::size_t k = 1; k < words.size();) {
       if (words[k] == "scale") {
@@ -135,6 +171,16 @@ void FixWallPkd::parse_inline(int narg, char **arg)
                  utils::numeric(FLERR, words[k + 2], false, lmp),
                  utils::numeric(FLERR, words[k + 3], false, lmp)};
         k += 4;
+      } else if (words[k] == "smooth-angle") {
+        if (k + 1 >= words.size())
+          error->all(FLERR, "Fix wall/pkd stl: smooth-angle needs a value (degrees)");
+        smooth_angle_deg = utils::numeric(FLERR, words[k + 1], false, lmp);
+        // above 90 degrees the faces of a right-angled (or sharper) concave corner would merge
+        // into one contact, and the sphere would sink through the other face
+        if (!(smooth_angle_deg >= 0.0 && smooth_angle_deg < 90.0))
+          error->all(FLERR, "Fix wall/pkd stl: smooth-angle must lie in [0, 90) degrees, not {}",
+                     words[k + 1]);
+        k += 2;
       } else {
         // a wall keyword and its values, for parse_wall
         const std::string &key = words[k];
@@ -142,8 +188,8 @@ void FixWallPkd::parse_inline(int narg, char **arg)
           error->all(FLERR, "Fix wall/pkd stl: ang-speed is not supported for meshes");
         const std::vector<std::string> valid = stl_keywords();
         if (std::find(valid.begin(), valid.end(), key) == valid.end())
-          error->all(FLERR, "Fix wall/pkd stl: unknown keyword {}; valid keywords: {}", key,
-                     pkddem::keyword_list(valid));
+          error->all(FLERR, "Fix wall/pkd stl: unknown keyword {}; valid keywords: {}; and "
+                     "the fix's own: vtk N FILE", key, pkddem::keyword_list(valid));
         const auto &table = pkddem::wall_keywords();
         const auto entry = std::find_if(table.begin(), table.end(), [&](const auto &w) {
           return key == w.name;
@@ -172,14 +218,20 @@ void FixWallPkd::parse_inline(int narg, char **arg)
     mesh = std::make_unique<pkddem::MeshSurface>();
     const std::string mesh_problem = mesh->build(corners);
     if (!mesh_problem.empty()) error->all(FLERR, "Fix wall/pkd: {}: {}", path, mesh_problem);
+    mesh->set_smooth_angle(smooth_angle_deg * 3.14159265358979323846 / 180.0);
     mesh_spec = common;
+    // the mesh's torque is about its origin shift, which moves with it
+    mesh_spec.geometry.origin = shift;
     return;
   }
 
   words.insert(words.begin(), {"type", arg[3]});
   WallSpec w;
   const std::string problem = pkddem::parse_wall(words, w);
-  if (!problem.empty()) error->all(FLERR, "Fix wall/pkd: {}", problem);
+  if (!problem.empty())
+    error->all(FLERR, "Fix wall/pkd: {}{}", problem,
+               problem.rfind("unknown wall keyword", 0) == 0 ? "; and the fix's own: vtk N FILE"
+                                                             : "");
   walls.push_back(w);
 }
 
@@ -214,7 +266,7 @@ std::string FixWallPkd::describe_wall(std::size_t w) const
 
 int FixWallPkd::setmask()
 {
-  return POST_FORCE;
+  return POST_FORCE | (vtk_every > 0 ? END_OF_STEP : 0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -297,6 +349,7 @@ double FixWallPkd::contact_time_factor(int t, std::size_t &wall,
 
 void FixWallPkd::setup(int)
 {
+  if (vtk_every > 0) write_vtk();
   if (hard) return;
   contacts(false);    // as the pair style: a run's setup does not age contacts
 }
@@ -307,10 +360,49 @@ void FixWallPkd::post_force(int)
   contacts(true);
 }
 
-// A contact's force and torque on atom i, and what the atom exerts on the wall in the fix's
-// totals: the opposite force at the contact point (at lever `arm` from the wall's origin) and
+void FixWallPkd::end_of_step()
+{
+  write_vtk();
+}
+
+// The walls where they are at this step: an analytic wall's row number (from 1, as f_ID[i])
+// is its triangles' "wall" field; a mesh is wall 1.
+void FixWallPkd::write_vtk()
+{
+  const bigint step = update->ntimestep;
+  if (step == vtk_last_step) return;    // (the next run's setup, at the step this one ended)
+  vtk_last_step = step;
+  if (comm->me != 0) return;
+  const double time = pkdcompat::simulation_time(update, step);
+  const Vec3 lo = Vec3::load(domain->boxlo), hi = Vec3::load(domain->boxhi);
+  pkddem::Tessellation surfaces;
+  if (mesh) {
+    const pkddem::WallGeometry now = pkddem::wall_at(mesh_spec, time);
+    pkddem::tessellate_mesh(*mesh, now.origin - mesh_spec.geometry.origin, 1, surfaces);
+  } else {
+    for (std::size_t w = 0; w < walls.size(); w++)
+      pkddem::tessellate_wall(walls[w], time, lo, hi, static_cast<int>(w) + 1, surfaces);
+  }
+  char when[64];
+  std::snprintf(when, sizeof when, " at step %lld, time %.17g", static_cast<long long>(step),
+                time);
+  const std::string path = pkddem::vtk_file_name(vtk_file, static_cast<long long>(step));
+  const std::string problem = pkddem::write_vtk_polydata(
+      path, std::string("pkddem fix wall/pkd ") + id + " walls" + when, surfaces);
+  if (!problem.empty()) error->one(FLERR, "Fix wall/pkd {} vtk: {}", id, problem);
+}
+
+void FixWallPkd::request_atom_output()
+{
+  if (atom_out) return;
+  memory->grow(atom_out, std::max(atom->nmax, 1), kAtomColumns, "wall/pkd:atom_out");
+  for (int i = 0; i < atom->nmax; i++) std::fill(atom_out[i], atom_out[i] + kAtomColumns, 0.0);
+}
+
+// A contact's force and torque on atom i, and what the atom exerts on the wall in its output
+// row: the opposite force at the contact point (at lever `arm` from the wall's origin) and
 // the couple, and one more contact.
-void FixWallPkd::apply_contact(int i, const SsdemContact &c, const Vec3 &arm)
+void FixWallPkd::apply_contact(int i, std::size_t row, const SsdemContact &c, const Vec3 &arm)
 {
   double **f = atom->f, **torque = atom->torque;
   f[i][0] += c.force.x;
@@ -320,13 +412,20 @@ void FixWallPkd::apply_contact(int i, const SsdemContact &c, const Vec3 &arm)
   torque[i][1] += c.torque_p.y;
   torque[i][2] += c.torque_p.z;
   const Vec3 wall_torque = cross(arm, -c.force) + c.torque_n;
-  totals_local[0] -= c.force.x;
-  totals_local[1] -= c.force.y;
-  totals_local[2] -= c.force.z;
-  totals_local[3] += wall_torque.x;
-  totals_local[4] += wall_torque.y;
-  totals_local[5] += wall_torque.z;
-  totals_local[6] += 1.0;
+  double *out = &rows_local[row * kOutputColumns];
+  out[0] -= c.force.x;
+  out[1] -= c.force.y;
+  out[2] -= c.force.z;
+  out[3] += wall_torque.x;
+  out[4] += wall_torque.y;
+  out[5] += wall_torque.z;
+  out[6] += 1.0;
+  if (atom_out) {
+    atom_out[i][0] += 1.0;
+    atom_out[i][1] += c.force.x;
+    atom_out[i][2] += c.force.y;
+    atom_out[i][3] += c.force.z;
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -341,8 +440,10 @@ void FixWallPkd::contacts(bool advance)
   const double time = pkdcompat::simulation_time(update, update->ntimestep);
   const double fatal = pair->overlap_error_fraction();
 
-  std::fill(totals_local, totals_local + 7, 0.0);
+  std::fill(rows_local.begin(), rows_local.end(), 0.0);
   totals_summed = false;
+  if (atom_out)
+    for (int i = 0; i < nlocal; i++) std::fill(atom_out[i], atom_out[i] + kAtomColumns, 0.0);
   if (mesh) {
     mesh_contacts(advance);
     return;
@@ -379,7 +480,7 @@ void FixWallPkd::contacts(bool advance)
                                          touch.overlap, wall_v, spin, h, dt, advance, c);
       if (advance) h.pack(slot);
 
-      apply_contact(i, c, touch.point - now.origin);
+      apply_contact(i, w, c, touch.point - now.origin);
     }
   }
 }
@@ -433,40 +534,61 @@ void FixWallPkd::mesh_contacts(bool advance)
                                          wall_v, no_spin, h, dt, advance, c);
       if (advance) h.pack(slot);
 
-      apply_contact(i, c, point - now.origin);
+      apply_contact(i, 0, c, point - now.origin);
     }
   }
 }
 
+// The step's rows summed over ranks (one reduction for all of them), and the global vector as
+// their sum; once per step, when output first asks.
+void FixWallPkd::sum_output()
+{
+  if (totals_summed) return;
+  MPI_Allreduce(rows_local.data(), rows.data(), static_cast<int>(rows.size()), MPI_DOUBLE,
+                MPI_SUM, world);
+  std::fill(totals, totals + kOutputColumns, 0.0);
+  for (int w = 0; w < output_rows; w++)
+    for (int k = 0; k < kOutputColumns; k++) totals[k] += rows[w * kOutputColumns + k];
+  totals_summed = true;
+}
+
 double FixWallPkd::compute_vector(int n)
 {
-  if (!totals_summed) {
-    MPI_Allreduce(totals_local, totals, 7, MPI_DOUBLE, MPI_SUM, world);
-    totals_summed = true;
-  }
+  sum_output();
   return totals[n];
+}
+
+double FixWallPkd::compute_array(int wall, int column)
+{
+  sum_output();
+  return rows[wall * kOutputColumns + column];
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixWallPkd::memory_usage()
 {
-  return static_cast<double>(atom->nmax) * history_size * sizeof(double);
+  return static_cast<double>(atom->nmax) * (history_size + (atom_out ? kAtomColumns : 0)) *
+      sizeof(double);
 }
 
+// (the per-atom output is made anew at each step's forces: grown, never sent)
 void FixWallPkd::grow_arrays(int nmax)
 {
   memory->grow(history, nmax, std::max(history_size, 1), "wall/pkd:history");
+  if (atom_out) memory->grow(atom_out, nmax, kAtomColumns, "wall/pkd:atom_out");
 }
 
 void FixWallPkd::copy_arrays(int i, int j, int)
 {
   std::copy(history[i], history[i] + history_size, history[j]);
+  if (atom_out) std::copy(atom_out[i], atom_out[i] + kAtomColumns, atom_out[j]);
 }
 
 void FixWallPkd::set_arrays(int i)
 {
   std::fill(history[i], history[i] + history_size, 0.0);
+  if (atom_out) std::fill(atom_out[i], atom_out[i] + kAtomColumns, 0.0);
 }
 
 int FixWallPkd::pack_exchange(int i, double *buf)

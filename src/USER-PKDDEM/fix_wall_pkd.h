@@ -28,7 +28,9 @@ class FixWallPkd : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void end_of_step() override;
   double compute_vector(int) override;
+  double compute_array(int, int) override;
 
   // fix hsdem collides its spheres with these walls as hard surfaces: the wall then applies no
   // soft-contact forces and needs no pair style.
@@ -41,6 +43,12 @@ class FixWallPkd : public Fix {
   // and their material; and a bound of how fast the walls' surfaces approach a sphere
   double contact_time_factor(int t, std::size_t &wall, pkddem::SsdemMaterial &material) const;
   double approach_speed_bound() const { return hard ? 0.0 : wall_speed_bound; }
+  // compute wall/pkd/atom asks at its init: from then on each step keeps, per local atom, its
+  // number of contacts with these walls and the force they exert on it (a scene without the
+  // compute keeps nothing)
+  static constexpr int kAtomColumns = 4;
+  void request_atom_output();
+  double **atom_output() const { return atom_out; }
 
   double memory_usage() override;
   void grow_arrays(int) override;
@@ -78,15 +86,28 @@ class FixWallPkd : public Fix {
   std::vector<pkddem::SsdemMaterial> stiffest_material;    // per type: with that wall
   double wall_speed_bound = 0.0;
 
-  // totals over all walls: force and torque (about each wall's origin) the particles exert,
-  // and the number of contacts; summed over ranks when asked for
-  double totals_local[7], totals[7];
+  // per wall (an STL mesh is one), kOutputColumns values: the force and torque (about the
+  // wall's origin) the particles exert on it, and the number of contacts; summed over ranks
+  // when first asked for in a step (rows), and over the walls (totals, the global vector)
+  static constexpr int kOutputColumns = 7;
+  int output_rows;
+  std::vector<double> rows_local, rows;
+  double totals[kOutputColumns];
   bool totals_summed;
+  void sum_output();
+  double **atom_out = nullptr;    // per atom, kAtomColumns, once requested
+
+  // vtk N FILE: the walls as triangles every N steps (and at setup), rank 0 writing
+  int vtk_every = 0;
+  std::string vtk_file;
+  bigint vtk_last_step = -1;
+  void write_vtk();
 
   void parse_inline(int narg, char **arg);
   void contacts(bool advance);
   void mesh_contacts(bool advance);
-  void apply_contact(int i, const pkddem::SsdemContact &c, const pkddem::Vec3 &arm);
+  void apply_contact(int i, std::size_t row, const pkddem::SsdemContact &c,
+                     const pkddem::Vec3 &arm);
   std::string describe_mesh() const;
 };
 

@@ -2,6 +2,7 @@
    LAMMPS_PLUGIN_PATH). The wheel does not ship lammpsplugin.h, so its C interface is
    declared here from the LAMMPS documentation of the plugin command. */
 
+#include "compute_wall_pkd_atom.h"
 #include "fix_gravity_tree.h"
 #include "fix_hsdem.h"
 #include "fix_ssdem_state.h"
@@ -15,6 +16,7 @@ namespace {
 
 using PairCreator = void *(*) (void *);
 using FixCreator = void *(*) (void *, int, char **);
+using ComputeCreator = void *(*) (void *, int, char **);
 
 struct PluginInfo {
   const char *version;    // LAMMPS version the plugin was built against
@@ -25,6 +27,7 @@ struct PluginInfo {
   union {
     PairCreator pair;
     FixCreator fix;
+    ComputeCreator compute;
   } creator;
   void *handle;
 };
@@ -54,6 +57,11 @@ void *create_fix_gravity_tree(void *lmp, int narg, char **arg)
 void *create_fix_ssdem_state(void *lmp, int narg, char **arg)
 {
   return new LAMMPS_NS::FixSsdemState(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
+}
+
+void *create_compute_wall_pkd_atom(void *lmp, int narg, char **arg)
+{
+  return new LAMMPS_NS::ComputeWallPkdAtom(static_cast<LAMMPS_NS::LAMMPS *>(lmp), narg, arg);
 }
 
 }    // namespace
@@ -91,5 +99,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "gravity/tree";
   plugin.info = "pkddem " PKDDEM_VERSION ": k-D tree self-gravity with multipoles and Ewald";
   plugin.creator.fix = &create_fix_gravity_tree;
+  register_style(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "wall/pkd/atom";
+  plugin.info = "pkddem " PKDDEM_VERSION ": per-atom wall contacts and force of a fix wall/pkd";
+  plugin.creator.compute = &create_compute_wall_pkd_atom;
   register_style(&plugin, lmp);
 }
