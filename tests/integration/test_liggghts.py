@@ -830,6 +830,56 @@ def test_citations_in_log_cite():
     return "S12 and Richardson et al. 2011, once each"
 
 
+def wall_output_deck(engine):
+    """two spheres resting on two of three walls (test_wall_output's), with the walls' array,
+    compute wall/pkd/atom and the vtk files"""
+    import test_wall_output as wo
+    values = [f"f_w[{i}][{j}]" for i in (1, 2, 3) for j in range(1, 8)] + \
+        [f"c_sum_wa[{j}]" for j in range(1, 5)]
+    lines = "".join(f"variable out{k} equal {v}\n" for k, v in enumerate(values))
+    prints = " ".join(f"${{out{k}}}" for k in range(len(values)))
+    h = wo.tau(wo.mass(wo.RB)) / 50.0
+    return (head(engine, "f f f") + "region box block -0.2 0.2 -0.2 0.2 -0.2 0.2\n"
+            "create_box 1 box\n"
+            f"create_atoms 1 single {wo.A[0]} {wo.A[1]} {wo.RA * 1.01!r}\n"
+            f"create_atoms 1 single {wo.B[0]} {wo.B[1]} {wo.RECT_O[2] + wo.RB * 1.01!r}\n"
+            f"set atom 1 diameter {2 * wo.RA!r} density {wo.DENSITY!r}\n"
+            f"set atom 2 diameter {2 * wo.RB!r} density {wo.DENSITY!r}\n"
+            "pair_style ssdem\npair_coeff * * kn 1e4 en 0.5 et 0.5 mus 0.5 mur 0 mut 0\n"
+            "fix w all wall/pkd file three.walls vtk 1000 w.*.vtk\n"
+            "fix g all gravity 9.81 vector 0 0 -1\nfix 1 all nve/sphere\n"
+            "compute wa all wall/pkd/atom w\n"
+            "compute sum_wa all reduce sum c_wa[1] c_wa[2] c_wa[3] c_wa[4]\n"
+            "thermo_style custom step f_w[1][3] c_sum_wa[4]\nthermo 1000\n"
+            f"timestep {h!r}\nrun 4000\n" + lines + f'print "OUT {prints}"\n')
+
+
+def test_wall_output_same_as_lammps():
+    """fix wall/pkd's array of one row per wall, compute wall/pkd/atom and the vtk keyword in
+    LIGGGHTS: the numbers and files LAMMPS gives (compute wall/pkd/atom is registered in
+    pkddem-liggghts too)."""
+    import test_wall_output as wo
+    files = {"three.walls": wo.THREE_WALLS}
+    lam_dir = run_lammps(wall_output_deck("lammps"), "wall_output", files)
+    lig_dir = run_liggghts(wall_output_deck("liggghts"), "wall_output", 1, files)
+    out = {}
+    for engine, d, log in (("lammps", lam_dir, "log.lammps"), ("liggghts", lig_dir,
+                                                               "log.liggghts")):
+        lines = [ln for ln in (d / log).read_text().splitlines() if ln.startswith("OUT ")]
+        assert lines, f"no OUT line in {d / log}"
+        out[engine] = [float(v) for v in lines[-1].split()[1:]]
+    lam, lig = out["lammps"], out["liggghts"]
+    scale = max(abs(v) for v in lam)
+    diff = max(abs(a - b) for a, b in zip(lam, lig)) / scale
+    assert diff < 1e-9, f"LAMMPS {lam} vs LIGGGHTS {lig}: {diff:.3g}"
+    assert lam[2] < 0 and lam[9] < 0 and lam[6] == 1 and lam[13] == 1 and lam[-4] == 2, lam
+    for step in (0, 4000):
+        a = (lam_dir / f"w.{step}.vtk").read_text()
+        b = (lig_dir / f"w.{step}.vtk").read_text()
+        assert a == b, f"w.{step}.vtk differs between LAMMPS and LIGGGHTS"
+    return f"rows, vector and compute within {diff:.1e}; the vtk files the same"
+
+
 def main():
     if not LIGGGHTS_HEADERS.exists() or shutil.which("liggghts") is None:
         reason = ("LIGGGHTS 3.8 is not installed (Debian packages liggghts and libliggghts-dev; "
@@ -850,7 +900,8 @@ def main():
                   test_wall_short_run_same_trajectory_as_lammps, test_wall_ranks_and_restart,
                   test_hopper_example, test_gravity_tree_same_as_lammps,
                   test_hsdem_same_as_lammps, test_hsdem_merge_same_as_lammps,
-                  test_hsdem_ranks_and_restart, test_citations_in_log_cite])
+                  test_hsdem_ranks_and_restart, test_citations_in_log_cite,
+                  test_wall_output_same_as_lammps])
 
 
 if __name__ == "__main__":

@@ -131,6 +131,48 @@ def case_rows_per_wall():
             f"{-mb * G:.6g}), third 0; vector = sum, compute = -vector, 1 = 2 ranks, bitwise")
 
 
+SQUARE = """solid square
+facet normal 0 0 1
+outer loop
+vertex -0.05 -0.05 0
+vertex 0.05 -0.05 0
+vertex 0.05 0.05 0
+endloop
+endfacet
+facet normal 0 0 1
+outer loop
+vertex -0.05 -0.05 0
+vertex 0.05 0.05 0
+vertex -0.05 0.05 0
+endloop
+endfacet
+endsolid square
+"""
+
+
+def case_mesh_row_torque_about_its_origin():
+    """An STL mesh's row: a sphere resting on a square shifted by origin 0.1 0 0 gives the
+    weight and the torque about the shift (the mesh's origin), one contact."""
+    deck = TWO.replace("fix w all wall/pkd file three.walls",
+                       "fix w all wall/pkd stl square.stl origin 0.1 0 0.01").replace(
+                           " f_w[2][3]", "")
+    h = tau(mass(RB)) / 50.0
+    deck = deck.format(ax=0.12, ay=0.01, az=0.01 + RA * 1.01, bx=0.08, by=-0.03,
+                       bz=0.01 + RB * 1.01, da=2 * RA, db=2 * RB, rho=DENSITY, kn=KN, g=G, h=h,
+                       steps=int(0.2 / h)) + print_rows("w", 1, "wa", atoms=(1, 2))
+    v = values(pkdtest.run(deck, "wall_output/mesh_torque", files={"square.stl": SQUARE}), "")
+    ma, mb = mass(RA), mass(RB)
+    origin = (0.1, 0.0)
+    torque = (-((0.01 - origin[1]) * ma + (-0.03 - origin[1]) * mb) * G,
+              ((0.12 - origin[0]) * ma + (0.08 - origin[0]) * mb) * G, 0.0)
+    want = (0.0, 0.0, -(ma + mb) * G) + torque + (2.0,)
+    for k, (got, w) in enumerate(zip(v["row1"], want)):
+        assert abs(got - w) <= 1e-9 * mb * G * 0.1, f"row1[{k + 1}]: {got!r}, expected {w!r}"
+    assert v["vec"] == v["row1"]
+    assert v["sum_wa"][0] == 2.0 and v["atom1_wa"][3] > 0 and v["atom2_wa"][3] > 0
+    return f"torque {v['row1'][3]:.6g} {v['row1'][4]:.6g} (expected {torque[0]:.6g} {torque[1]:.6g})"
+
+
 # --- 2. a bed against two walls and a mesh, 1 and 2 ranks, restart --------------------------
 R = 0.005
 SILO = """wall type plane origin 0 0 0 orient 0 0 1
@@ -555,6 +597,7 @@ def case_bad_input_fails():
 
 
 if __name__ == "__main__":
-    pkdtest.main([case_rows_per_wall, case_bed_ranks_and_restart,
+    pkdtest.main([case_rows_per_wall, case_mesh_row_torque_about_its_origin,
+                  case_bed_ranks_and_restart,
                   case_vtk_walls_on_their_surfaces_and_moving, case_smooth_angle_keyword,
                   case_bad_input_fails])
