@@ -1,5 +1,5 @@
-"""The style pages (docs/pair_ssdem.md, fix_wall_pkd.md, fix_hsdem.md, fix_gravity_tree.md)
-and the parsers cannot drift apart.
+"""The style pages (docs/pair_ssdem.md, fix_wall_pkd.md, fix_hsdem.md, fix_gravity_tree.md,
+compute_wall_pkd_atom.md) and the parsers cannot drift apart.
 
 1. Keywords: the Syntax section of each page lists its keywords as nested bullets under a
    labelled bullet ("* `pair_coeff` keywords ...:" then "  * `kn K` = ..."; the keywords of a
@@ -12,8 +12,9 @@ and the parsers cannot drift apart.
    fix_modify, output, run start/stop, minimize info" sections call an ERROR is one (pair_modify
    mix and tail, run_style respa, fix_modify energy/virial where the fix has none), and what
    they call supported runs (pair_modify shift; fix_modify energy with minimize).
-3. The four pages are ASCII, and have LAMMPS's sections (Syntax, Examples, Description, the
-   restart/fix_modify/... section, Restrictions, Related commands, Default).
+3. The pages are ASCII, and have LAMMPS's sections (Syntax, Examples, Description, the
+   restart/fix_modify/... section (a compute's: Output info), Restrictions, Related commands,
+   Default).
 """
 
 import re
@@ -29,6 +30,7 @@ PAGES = {
     "fix_wall_pkd.md": "## Restart, fix_modify, output, run start/stop, minimize info",
     "fix_hsdem.md": "## Restart, fix_modify, output, run start/stop, minimize info",
     "fix_gravity_tree.md": "## Restart, fix_modify, output, run start/stop, minimize info",
+    "compute_wall_pkd_atom.md": "## Output info",
 }
 COMMON_SECTIONS = ["## Syntax", "## Examples", "## Description", "## Restrictions",
                    "## Related commands", "## Default"]
