@@ -16,6 +16,7 @@ add_executable(pkddem_unit_tests
   unit/test_wall_geometry.cpp
   unit/test_ssdem_wall.cpp
   unit/test_wall_spec.cpp
+  unit/test_wall_first_contact.cpp
   unit/test_mesh_surface.cpp
   unit/test_wall_tessellation.cpp)
 target_link_libraries(pkddem_unit_tests PRIVATE pkddem_core GTest::gtest_main)

@@ -1,5 +1,7 @@
 #include "hsdem_drift.h"
 
+#include "wall_first_contact.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -75,14 +75,6 @@ Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 
 // for the shapes that rotation moves (rectangle, triangle), their farthest vertex's rotation.
 double wall_speed_bound(const WallSpec &wall);
 
-// For hard-sphere collisions (fix hsdem): the earliest time in [0, horizon] after t0 at which a
-// sphere at x0 moving with constant velocity v first touches the wall as it moves, or -1 if it
-// does not. Conservative advancement: each step is the gap over a bound of the closing speed,
-// so the time returned is never past the true first contact, and the gap there is below
-// `tolerance`. 0 if they already touch.
-double wall_first_contact(const WallSpec &wall, double t0, const Vec3 &x0, const Vec3 &v,
-                          double radius, double horizon, double tolerance);
-
 // The wall's spin vector.
 inline Vec3 wall_spin(const WallSpec &wall) { return wall.motion.ang_speed * wall.geometry.orient; }
 
