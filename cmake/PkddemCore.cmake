@@ -14,6 +14,7 @@ function(pkddem_add_core target src)
     ${core}/gravity_tree.cpp
     ${core}/gravity_ewald.cpp
     ${core}/hard_sphere.cpp
+    ${core}/hsdem_candidates.cpp
     ${core}/hsdem_drift.cpp
     ${core}/wall_geometry.cpp
     ${core}/wall_spec.cpp

@@ -12,6 +12,7 @@ add_executable(pkddem_unit_tests
   unit/test_gravity_tree.cpp
   unit/test_gravity_ewald.cpp
   unit/test_hard_sphere.cpp
+  unit/test_hsdem_candidates.cpp
   unit/test_hsdem_drift.cpp
   unit/test_wall_geometry.cpp
   unit/test_ssdem_wall.cpp

@@ -10,6 +10,7 @@
 #include "pkddem_citations.h"
 #include "pkddem_units.h"
 
+#include "core/hsdem_candidates.h"
 #include "core/keyword_list.h"
 #include "core/ssdem_material.h"
 
@@ -32,7 +33,6 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <unordered_map>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -343,58 +343,6 @@ bool FixHsdem::shared_local(int i, double margin) const
   return false;
 }
 
-// Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
-// closer than r_i + r_j + skin. Binned over local and ghost bodies; at least one local.
-void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies,
-                               std::vector<std::pair<int, int>> &pairs) const
-{
-  pairs.clear();
-  const int n = static_cast<int>(bodies.size());
-  if (n == 0) return;
-  double rmax = 0.0;
-  Vec3 lo = bodies[0].x, hi = bodies[0].x;
-  for (const auto &b : bodies) {
-    rmax = std::max(rmax, b.r);
-    lo = {std::min(lo.x, b.x.x), std::min(lo.y, b.x.y), std::min(lo.z, b.x.z)};
-    hi = {std::max(hi.x, b.x.x), std::max(hi.y, b.x.y), std::max(hi.z, b.x.z)};
-  }
-  const double skin = neighbor->skin;
-  const double cell = 2.0 * rmax + skin;
-  int dims[3];
-  const double span[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  for (int d = 0; d < 3; d++)
-    dims[d] = std::max(1, std::min(1 << 10, static_cast<int>(span[d] / cell)));
-  std::unordered_map<long, std::vector<int>> grid;
-  auto cell_key = [&](int cx, int cy, int cz) {
-    return (static_cast<long>(cx) * dims[1] + cy) * dims[2] + cz;
-  };
-  std::vector<std::array<int, 3>> where(n);
-  for (int k = 0; k < n; k++) {
-    const double p[3] = {bodies[k].x.x - lo.x, bodies[k].x.y - lo.y, bodies[k].x.z - lo.z};
-    for (int d = 0; d < 3; d++)
-      where[k][d] = span[d] > 0.0 ? std::min(dims[d] - 1, static_cast<int>(p[d] / span[d] * dims[d])) : 0;
-    grid[cell_key(where[k][0], where[k][1], where[k][2])].push_back(k);
-  }
-  const int nlocal_bodies = nlocal_body_count;
-  for (int a = 0; a < nlocal_bodies; a++) {
-    const auto &c = where[a];
-    for (int dx = -1; dx <= 1; dx++)
-      for (int dy = -1; dy <= 1; dy++)
-        for (int dz = -1; dz <= 1; dz++) {
-          const int cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
-          if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2])
-            continue;
-          auto it = grid.find(cell_key(cx, cy, cz));
-          if (it == grid.end()) continue;
-          for (int b : it->second) {
-            if (b == a || (b < nlocal_bodies && b < a)) continue;
-            const double reach = bodies[a].r + bodies[b].r + skin;
-            if (pkddem::norm2(bodies[b].x - bodies[a].x) < reach * reach) pairs.emplace_back(a, b);
-          }
-        }
-  }
-}
-
 void FixHsdem::check_skin(double dt)
 {
   // Every atom must stay within skin/2 of where it was at the last re-neighboring for the whole
@@ -466,8 +414,10 @@ void FixHsdem::drift(double dt)
     shared.push_back(i >= nlocal || shared_local(i, margin));
   }
   if (nall == nlocal) nlocal_body_count = static_cast<int>(bodies.size());
+  // Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
+  // closer than r_i + r_j + skin, at least one of them local.
   std::vector<std::pair<int, int>> pairs;
-  candidate_pairs(bodies, pairs);
+  pkddem::hsdem_candidate_pairs(bodies, nlocal_body_count, neighbor->skin, pairs);
 
   walls.clear();
   for (auto *wall : wall_fixes)

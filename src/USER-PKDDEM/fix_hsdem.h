@@ -86,8 +86,6 @@ class FixHsdem : public Fix {
   void kick();
   void check_skin(double dt);
   void drift(double dt);
-  void candidate_pairs(const std::vector<pkddem::HardSphere> &bodies,
-                       std::vector<std::pair<int, int>> &pairs) const;
   bool shared_local(int i, double margin) const;
   double reach_shortfall(int i, const pkddem::Vec3 &x, double r) const;
   void follow_largest_radius(double rmax, double shortfall);
