@@ -16,8 +16,7 @@ namespace pkddem {
 // left to the rank that owns them. Each pair comes once, as (a, b) with a < b when b < n_query
 // too (HsdemDrift::begin takes them in any order). Space is open: a periodic image is a body
 // of its own. Bodies are binned in a uniform grid over their extent, of cells at least
-// 2 r_max + margin wide (at most 1024 a side), so each body's partners lie in its own and the
-// 26 neighbouring cells.
+// 2 r_max + margin wide, so each body's partners lie in its own and the 26 neighbouring cells.
 void hsdem_candidate_pairs(const std::vector<HardSphere> &bodies, int n_query, double margin,
                            std::vector<std::pair<int, int>> &pairs);
 
