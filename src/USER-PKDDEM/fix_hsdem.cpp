@@ -37,6 +37,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using pkddem::HardSphere;
+using pkddem::HsdemBodyChange;
 using pkddem::HsdemDrift;
 using pkddem::HsdemEvent;
 using pkddem::Vec3;
@@ -45,7 +46,6 @@ namespace {
 
 constexpr double INF = std::numeric_limits<double>::infinity();
 constexpr int KEY_SIZE = 5;    // t, smaller tag, larger tag, wall, rank
-constexpr int BODY_MESSAGE = 15;    // tag, t, dead, m, r, v[3], w[3], jump[3], partner tag
 
 // Lexicographic minimum of event keys: the earliest event over all ranks, ties broken as
 // HsdemDrift orders them, then by rank so that exactly one rank executes it.
@@ -618,58 +618,33 @@ void FixHsdem::event_key(const HsdemDrift &engine, const HsdemEvent &ev, double 
   key[4] = static_cast<double>(comm->me);
 }
 
-// Executes the event here and describes what changed for every rank: per body, its tag, the
-// time, whether it merged away, its new mass, radius, velocity and spin, the jump of its
-// position (a merged body moves to the centre of mass) and the tag of its partner.
+// Executes the event here and describes what changed for every rank.
 void FixHsdem::pack_event(HsdemDrift &engine, const HsdemEvent &ev, std::vector<double> &out)
 {
-  const int involved[2] = {ev.i, ev.j};
-  Vec3 before[2];
-  for (int k = 0; k < 2; k++) {
-    const int b = involved[k];
-    if (b < 0) continue;
-    before[k] = engine.body(b).x + (ev.t - engine.body_time(b)) * engine.body(b).v;
+  for (const auto &change : engine.execute_and_describe(ev, executed_here)) {
+    out.resize(out.size() + HsdemBodyChange::kSize);
+    change.pack(out.data() + out.size() - HsdemBodyChange::kSize);
   }
-  const std::vector<int> changed = engine.execute(ev);
-  for (int b : changed) {
-    const int which = (b == ev.i) ? 0 : 1;
-    const HardSphere &s = engine.body(b);
-    const int partner = (b == ev.i) ? ev.j : ev.i;
-    const Vec3 jump = s.x - before[which];
-    const double record[BODY_MESSAGE] = {
-        static_cast<double>(engine.tag(b)), engine.body_time(b),
-        static_cast<double>(engine.dead()[b]), s.m, s.r, s.v.x, s.v.y, s.v.z, s.w.x, s.w.y,
-        s.w.z, jump.x, jump.y, jump.z,
-        partner >= 0 ? static_cast<double>(engine.tag(partner)) : -1.0};
-    out.insert(out.end(), record, record + BODY_MESSAGE);
-  }
-  executed_here = changed;
 }
 
 // Every copy of a changed atom on this rank (ghosts, periodic images) takes the new state.
 void FixHsdem::apply_event(HsdemDrift &engine, const std::vector<double> &message)
 {
-  for (std::size_t at = 0; at + BODY_MESSAGE <= message.size(); at += BODY_MESSAGE) {
-    const double *r = &message[at];
-    const auto tag = static_cast<tagint>(r[0]);
-    const double t = r[1];
-    int i = atom->map(tag);
-    for (; i >= 0; i = atom->sametag[i]) {
+  for (std::size_t at = 0; at + HsdemBodyChange::kSize <= message.size();
+       at += HsdemBodyChange::kSize) {
+    const HsdemBodyChange change = HsdemBodyChange::unpack(&message[at]);
+    for (int i = atom->map(static_cast<tagint>(change.tag)); i >= 0; i = atom->sametag[i]) {
       const int k = body_of_atom[i];
       if (k < 0) continue;
       if (std::find(executed_here.begin(), executed_here.end(), k) != executed_here.end())
         continue;
-      if (r[2] != 0.0) {
+      if (change.dead) {
         engine.kill_body(k);
         continue;
       }
-      HardSphere s = engine.body(k);
-      s.x = s.x + (t - engine.body_time(k)) * s.v + Vec3{r[11], r[12], r[13]};
-      s.v = {r[5], r[6], r[7]};
-      s.w = {r[8], r[9], r[10]};
-      s.m = r[3];
-      s.r = r[4];
-      engine.set_body(k, s, t, nearest_copy(engine, static_cast<tagint>(r[14]), s.x));
+      const HardSphere s = engine.changed_state(k, change);
+      engine.set_body(k, s, change.t,
+                      nearest_copy(engine, static_cast<tagint>(change.partner_tag), s.x));
     }
   }
   executed_here.clear();

@@ -485,6 +485,57 @@ TEST(HsdemDrift, SetBodyRepredictsFromTheReceivedState)
   EXPECT_TRUE(d.dead()[1]);
 }
 
+// Rank A executes a boundary event and sends what changed (packed, as on the wire); rank B's
+// copies of the bodies, a box length away (periodic images), take it: B's bodies end as A's,
+// moved by the box length.
+TEST(HsdemDrift, ChangesSentToAnotherRanksCopiesGiveTheSameState)
+{
+  const Vec3 box{7.0, 0.0, 0.0};
+  for (int outcome : {kHsdemBounce, kHsdemMerge}) {
+    std::vector<HardSphere> b = {sphere({3, 0, 0}, 1.0, 2.0, {-1, 0.1, 0}, {0, 0, 1}),
+                                 sphere({0, 0.5, 0}, 1.0, 1.0, {1, 0, 0})};
+    std::vector<HardSphere> images = b;
+    for (auto &s : images) s.x += box;
+    HsdemDrift::Options o;
+    o.outcome = outcome;
+    HsdemDrift a(o), copies(o);
+    ASSERT_TRUE(a.begin(2.0, b, {20, 10}, {1, 1}, all_pairs(2), nullptr, 0.0));
+    ASSERT_TRUE(copies.begin(2.0, images, {20, 10}, {1, 1}, all_pairs(2), nullptr, 0.0));
+    HsdemEvent ev;
+    ASSERT_TRUE(a.next_event(true, ev));
+    std::vector<int> changed;
+    const auto changes = a.execute_and_describe(ev, changed);
+    ASSERT_EQ(changed, (std::vector<int>{1, 0}));    // the lower tag first: the survivor
+    std::vector<double> wire(changes.size() * HsdemBodyChange::kSize);
+    for (std::size_t k = 0; k < changes.size(); k++)
+      changes[k].pack(&wire[k * HsdemBodyChange::kSize]);
+    for (std::size_t k = 0; k < changes.size(); k++) {
+      const auto c = HsdemBodyChange::unpack(&wire[k * HsdemBodyChange::kSize]);
+      EXPECT_EQ(c.tag, a.tag(changed[k]));
+      const int here = c.tag == 20 ? 0 : 1, partner = 1 - here;
+      EXPECT_EQ(c.partner_tag, copies.tag(partner));
+      if (c.dead) {
+        copies.kill_body(here);
+      } else {
+        copies.set_body(here, copies.changed_state(here, c), c.t, partner);
+      }
+    }
+    EXPECT_EQ(copies.dead(), a.dead()) << "outcome " << outcome;
+    const auto &mine = a.finish();
+    const auto &theirs = copies.finish();
+    for (int k = 0; k < 2; k++) {
+      if (a.dead()[k]) continue;
+      auto same = [](const Vec3 &p, const Vec3 &q) { return p.x == q.x && p.y == q.y && p.z == q.z; };
+      EXPECT_TRUE(same(theirs[k].v, mine[k].v)) << "outcome " << outcome;
+      EXPECT_TRUE(same(theirs[k].w, mine[k].w)) << "outcome " << outcome;
+      EXPECT_EQ(theirs[k].m, mine[k].m);
+      EXPECT_EQ(theirs[k].r, mine[k].r);
+      // the jump lands the image where A's body is, to the round-off of the box length
+      EXPECT_LT(norm(theirs[k].x - box - mine[k].x), 1e-14) << "outcome " << outcome;
+    }
+  }
+}
+
 TEST(HsdemDrift, InteriorEventThatMakesAnEarlierBoundaryEventStops)
 {
   // A (interior) hits B (interior) at t = 1; B then heads for C (shared) and would meet it at

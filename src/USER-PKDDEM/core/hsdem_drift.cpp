@@ -260,9 +260,14 @@ void HsdemDrift::predict_body(int i)
 
 void HsdemDrift::drift_to(int i, double t)
 {
-  // the same arithmetic as the prediction's x + (t - t_b) v
-  bodies_[i].x = bodies_[i].x + (t - tb_[i]) * bodies_[i].v;
+  bodies_[i].x = drifted(i, t);
   tb_[i] = t;
+}
+
+Vec3 HsdemDrift::drifted(int i, double t) const
+{
+  // the same arithmetic as the prediction's x + (t - t_b) v
+  return bodies_[i].x + (t - tb_[i]) * bodies_[i].v;
 }
 
 HsdemRestitution HsdemDrift::wall_restitution(int k) const
@@ -453,6 +458,67 @@ bool HsdemDrift::run_all()
     execute({k.t, k.i, k.j, k.wall});
   }
   return !failed_;
+}
+
+void HsdemBodyChange::pack(double *out) const
+{
+  const double record[kSize] = {static_cast<double>(tag), t, dead ? 1.0 : 0.0, m, r,
+                                v.x, v.y, v.z, w.x, w.y, w.z, jump.x, jump.y, jump.z,
+                                static_cast<double>(partner_tag)};
+  std::copy(record, record + kSize, out);
+}
+
+HsdemBodyChange HsdemBodyChange::unpack(const double *in)
+{
+  HsdemBodyChange c;
+  c.tag = static_cast<int64_t>(in[0]);
+  c.t = in[1];
+  c.dead = in[2] != 0.0;
+  c.m = in[3];
+  c.r = in[4];
+  c.v = {in[5], in[6], in[7]};
+  c.w = {in[8], in[9], in[10]};
+  c.jump = {in[11], in[12], in[13]};
+  c.partner_tag = static_cast<int64_t>(in[14]);
+  return c;
+}
+
+std::vector<HsdemBodyChange> HsdemDrift::execute_and_describe(const HsdemEvent &ev,
+                                                              std::vector<int> &changed)
+{
+  const int involved[2] = {ev.i, ev.j};
+  Vec3 before[2];
+  for (int k = 0; k < 2; k++)
+    if (involved[k] >= 0) before[k] = drifted(involved[k], ev.t);
+  changed = execute(ev);
+  std::vector<HsdemBodyChange> out;
+  for (int b : changed) {
+    const HardSphere &s = bodies_[b];
+    const int partner = (b == ev.i) ? ev.j : ev.i;
+    HsdemBodyChange c;
+    c.tag = tags_[b];
+    c.partner_tag = partner >= 0 ? tags_[partner] : -1;
+    c.t = tb_[b];
+    c.dead = dead_[b] != 0;
+    c.m = s.m;
+    c.r = s.r;
+    c.v = s.v;
+    c.w = s.w;
+    c.jump = s.x - before[b == ev.i ? 0 : 1];
+    out.push_back(c);
+  }
+  return out;
+}
+
+HardSphere HsdemDrift::changed_state(int k, const HsdemBodyChange &c) const
+{
+  HardSphere s = bodies_[k];
+  s.x = drifted(k, c.t) + c.jump;
+  s.v = c.v;
+  s.w = c.w;
+  s.m = c.m;
+  s.r = c.r;
+  return s;
 }
 
 void HsdemDrift::set_body(int k, const HardSphere &state, double t, int last_partner)

@@ -90,6 +90,22 @@ struct HsdemRecord {
   double speed;          // normal approach speed at impact
 };
 
+// What an executed event changed in one body, as the rank protocol sends it to the ranks that
+// hold copies of it: its tag, the time, whether it merged away, its new mass, radius, velocity
+// and spin, the jump of its position and its partner's tag (-1: a wall). The position goes as
+// a jump (a merged body moves to the centre of mass) because a copy across a periodic face
+// sits a box length away. On the wire: kSize doubles (pack, unpack).
+struct HsdemBodyChange {
+  int64_t tag = -1, partner_tag = -1;
+  double t = 0.0;
+  bool dead = false;
+  double m = 0.0, r = 0.0;
+  Vec3 v{}, w{}, jump{};
+  static constexpr int kSize = 15;
+  void pack(double *out) const;
+  static HsdemBodyChange unpack(const double *in);
+};
+
 enum HsdemOutcome { kHsdemBounce = 0, kHsdemMerge = 1, kHsdemMergeEscape = 2 };
 enum HsdemOverlapMode { kHsdemOverlapError = 0, kHsdemOverlapIgnore = 1,
                         kHsdemOverlapRepel = 2, kHsdemOverlapAdjust = 3 };
@@ -151,6 +167,13 @@ class HsdemDrift {
   // Returns the indices of the bodies changed (a merge: the survivor, then the dead one).
   std::vector<int> execute(const HsdemEvent &ev);
 
+  // execute(), and what it changed, for the ranks that hold copies of those bodies; `changed`
+  // is set to their indices here.
+  std::vector<HsdemBodyChange> execute_and_describe(const HsdemEvent &ev,
+                                                    std::vector<int> &changed);
+  // Body k's state as a change that another rank sent leaves this copy of it (for set_body).
+  HardSphere changed_state(int k, const HsdemBodyChange &c) const;
+
   // All events of both classes in time order (single process). False if the drift failed.
   bool run_all();
 
@@ -207,6 +230,7 @@ class HsdemDrift {
   void search_grown(int k);    // candidate_margin >= 0: k grew, add every body within reach
   void push(const Key &key, int i, int j);
   void drift_to(int i, double t);
+  Vec3 drifted(int i, double t) const;    // where body i is at t (not stored)
   HsdemRestitution wall_restitution(int k) const;
   static uint64_t pair_id(int i, int j);
   void fail(const std::string &why);
