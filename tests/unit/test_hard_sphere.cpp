@@ -19,7 +19,7 @@ Vec3 angular_momentum(const HardSphere &s, const Vec3 &p)
   return s.m * cross(s.x - p, s.v) + (kHsdemInertiaFactor * s.m * s.r * s.r) * s.w;
 }
 
-// relative velocity of b's contact point over a's (the seed's u)
+// relative velocity of b's contact point over a's (hard_sphere.h's u)
 Vec3 contact_velocity(const HardSphere &a, const HardSphere &b)
 {
   const Vec3 n = (1.0 / norm(b.x - a.x)) * (b.x - a.x);
@@ -42,7 +42,7 @@ void oblique_pair(HardSphere &a, HardSphere &b)
 
 }    // namespace
 
-TEST(HardSphere, ObliqueCollisionWithSpinsMatchesTheSeedWorkedByHand)
+TEST(HardSphere, ObliqueCollisionWithSpinsMatchesTheFormulasWorkedByHand)
 {
   // a at the origin, b at (2,0,0), unit radii and masses: n = x, s1 = x, s2 = -x.
   // sigma1 = 0, sigma2 = (0,0,-1) x (-1,0,0) = (0,1,0); u = (-1,1,0) + (0,1,0) = (-1,2,0),

@@ -90,7 +90,8 @@ TEST(HsdemCandidates, EachPairOnceAndOnlyWithAQueriedBody)
     }
   }
   Pairs unordered;
-  for (auto p : grid) unordered.emplace_back(std::min(p.first, p.second), std::max(p.first, p.second));
+  for (auto p : grid)
+    unordered.emplace_back(std::min(p.first, p.second), std::max(p.first, p.second));
   const Pairs once = sorted(unordered);
   EXPECT_EQ(std::adjacent_find(once.begin(), once.end()), once.end());
 }

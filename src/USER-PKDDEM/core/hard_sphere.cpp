@@ -22,10 +22,10 @@ double hsdem_predict(const Vec3 &dx, const Vec3 &dv, double contact_distance, do
   return t <= dt_max ? t : kNever;
 }
 
-// With u the relative velocity of the contact points, the seed's impulse changes the relative
+// With u the relative velocity of the contact points, hard_sphere.h's impulse changes the relative
 // centre velocity by -[(1 + en) u_n + beta (1 - et) u_t] and, through the spins, the contact
-// points' relative velocity by a further -(5/2) beta (1 - et) u_t (s_i x u x s_i = R_i^2 u_t and
-// mu (1/m1 + 1/m2) = 1). So u'_n = -en u_n and u'_t = (1 - (7/2) beta (1 - et)) u_t = et u_t.
+// points' relative velocity by a further -(5/2) beta (1 - et) u_t (s_i x u x s_i = R_i^2 u_t and mu
+// (1/m1 + 1/m2) = 1). So u'_n = -en u_n and u'_t = (1 - (7/2) beta (1 - et)) u_t = et u_t.
 void hsdem_bounce(HardSphere &a, HardSphere &b, const HsdemRestitution &e)
 {
   const Vec3 rv = b.x - a.x;
@@ -47,7 +47,7 @@ void hsdem_bounce(HardSphere &a, HardSphere &b, const HsdemRestitution &e)
   b.w += (ct / (kHsdemInertiaFactor * b.m * b.r)) * ux;
 }
 
-// The seed's formulas with the wall as body 1, the sphere as body 2 (n from wall to sphere, as
+// The pair's formulas with the wall as body 1, the sphere as body 2 (n from wall to sphere, as
 // there), and m_1 -> inf: m_2/M -> 0, m_1/M -> 1, mu -> m_2.
 void hsdem_bounce_wall(HardSphere &s, const Vec3 &n, const Vec3 &wall_v, const Vec3 &wall_w,
                        const HsdemRestitution &e)

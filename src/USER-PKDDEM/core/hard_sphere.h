@@ -1,11 +1,10 @@
-// pkddem: hard-sphere DEM (HSDEM) collision kernels, after the seed's "HSDEM: Collision
-// Prediction" and "HSDEM: Collision Resolution" slides (Richardson et al. 2000, Icarus 143:45;
-// 2011, Icarus 212:427): idealised, point-contact, zero-duration collisions between spheres of
-// moment of inertia I = 2/5 m R^2. Engine-free; fix hsdem drives them through HsdemDrift
-// (hsdem_drift.h).
+// pkddem: hard-sphere DEM (HSDEM) collision prediction and resolution, after Richardson et al. 2000
+// (Icarus 143:45) and 2011 (Icarus 212:427): idealised, point-contact, zero-duration collisions
+// between spheres of moment of inertia I = 2/5 m R^2. Engine-free; fix hsdem drives them through
+// HsdemDrift (hsdem_drift.h).
 //
-// Restitution, as the seed's formulas define it (u is the relative velocity of the contact
-// points, u_n and u_t its normal and tangential parts):
+// Restitution, as those papers define it (u is the relative velocity of the contact points, u_n and
+// u_t its normal and tangential parts):
 //   v'_1 = v_1 + m_2/M [(1 + eps_n) u_n + beta (1 - eps_t) u_t],  beta = 2/7,
 // so after the collision u'_n = -eps_n u_n and u'_t = eps_t u_t (worked out in hard_sphere.cpp).
 //   eps_n = 1: elastic; eps_n = 0: the normal approach is stopped.
@@ -29,7 +28,7 @@ struct HsdemRestitution {
   double en = 1.0, et = 1.0;
 };
 
-// The seed's beta for uniform spheres: 1 / (1 + m R^2 / I) with I = 2/5 m R^2.
+// beta for uniform spheres: 1 / (1 + m R^2 / I) with I = 2/5 m R^2.
 constexpr double kHsdemBeta = 2.0 / 7.0;
 constexpr double kHsdemInertiaFactor = 0.4;    // I = 0.4 m R^2
 
@@ -39,14 +38,14 @@ constexpr double kHsdemInertiaFactor = 0.4;    // I = 0.4 m R^2
 // already touches or overlaps (|dx| <= contact_distance) and approaches gives t = 0.
 double hsdem_predict(const Vec3 &dx, const Vec3 &dv, double contact_distance, double dt_max);
 
-// Resolves a collision of a and b at contact with the seed's formulas (normal n from a to b):
+// Resolves a collision of a and b at contact with the formulas above (normal n from a to b):
 // updates v and w of both. Applied as given, whether or not the pair approaches: the caller
 // decides that a collision happens. Conserves linear momentum and total angular momentum
 // (orbital + spin, about any point) to round-off for every et; kinetic energy when en = 1 and
 // et = 1 or et = -1.
 void hsdem_bounce(HardSphere &a, HardSphere &b, const HsdemRestitution &e);
 
-// Sphere against a wall of infinite mass and inertia at contact (the seed's formulas with the
+// Sphere against a wall of infinite mass and inertia at contact (the formulas above with the
 // wall as body 1 and m_1 -> inf): n the unit normal from the wall to the sphere's centre at the
 // contact point, wall_v the velocity of the wall's material at the contact point (translation,
 // oscillation and rotation together, as wall_velocity_at gives it). wall_w, the wall's spin, does

@@ -1,7 +1,7 @@
-// pkddem: the event-driven hard-sphere drift (the seed's "drift is linear in the velocities:
-// exploit this to search for collisions"): over one drift of length dt, bodies move in straight
-// lines and collide with each other and with walls in time order. Engine-free; fix hsdem
-// drives it, on each rank over its local and ghost atoms.
+// pkddem: the event-driven hard-sphere drift: over one drift of length dt, bodies move in straight
+// lines (so a pair's collision time is the root of a quadratic) and collide with each other and
+// with walls in time order. Engine-free; fix hsdem drives it, on each rank over its local and ghost
+// atoms.
 //
 // Bodies are stored lazily: (x at the body's own time t_b, v, w, m, r); a body is moved only
 // when it collides, and to dt at finish(). Pair events (i, j) and wall events (i, wall k) are
