@@ -14,9 +14,11 @@ function(pkddem_add_core target src)
     ${core}/gravity_tree.cpp
     ${core}/gravity_ewald.cpp
     ${core}/hard_sphere.cpp
+    ${core}/hsdem_candidates.cpp
     ${core}/hsdem_drift.cpp
     ${core}/wall_geometry.cpp
     ${core}/wall_spec.cpp
+    ${core}/wall_first_contact.cpp
     ${core}/mesh_surface.cpp
     ${core}/wall_tessellation.cpp)
   target_include_directories(${target} PUBLIC "${src}/USER-PKDDEM")

@@ -12,10 +12,12 @@ add_executable(pkddem_unit_tests
   unit/test_gravity_tree.cpp
   unit/test_gravity_ewald.cpp
   unit/test_hard_sphere.cpp
+  unit/test_hsdem_candidates.cpp
   unit/test_hsdem_drift.cpp
   unit/test_wall_geometry.cpp
   unit/test_ssdem_wall.cpp
   unit/test_wall_spec.cpp
+  unit/test_wall_first_contact.cpp
   unit/test_mesh_surface.cpp
   unit/test_wall_tessellation.cpp)
 target_link_libraries(pkddem_unit_tests PRIVATE pkddem_core GTest::gtest_main)

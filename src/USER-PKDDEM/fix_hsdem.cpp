@@ -10,6 +10,7 @@
 #include "pkddem_citations.h"
 #include "pkddem_units.h"
 
+#include "core/hsdem_candidates.h"
 #include "core/keyword_list.h"
 #include "core/ssdem_material.h"
 
@@ -32,11 +33,11 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <unordered_map>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using pkddem::HardSphere;
+using pkddem::HsdemBodyChange;
 using pkddem::HsdemDrift;
 using pkddem::HsdemEvent;
 using pkddem::Vec3;
@@ -45,7 +46,6 @@ namespace {
 
 constexpr double INF = std::numeric_limits<double>::infinity();
 constexpr int KEY_SIZE = 5;    // t, smaller tag, larger tag, wall, rank
-constexpr int BODY_MESSAGE = 15;    // tag, t, dead, m, r, v[3], w[3], jump[3], partner tag
 
 // Lexicographic minimum of event keys: the earliest event over all ranks, ties broken as
 // HsdemDrift orders them, then by rank so that exactly one rank executes it.
@@ -343,58 +343,6 @@ bool FixHsdem::shared_local(int i, double margin) const
   return false;
 }
 
-// Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
-// closer than r_i + r_j + skin. Binned over local and ghost bodies; at least one local.
-void FixHsdem::candidate_pairs(const std::vector<HardSphere> &bodies,
-                               std::vector<std::pair<int, int>> &pairs) const
-{
-  pairs.clear();
-  const int n = static_cast<int>(bodies.size());
-  if (n == 0) return;
-  double rmax = 0.0;
-  Vec3 lo = bodies[0].x, hi = bodies[0].x;
-  for (const auto &b : bodies) {
-    rmax = std::max(rmax, b.r);
-    lo = {std::min(lo.x, b.x.x), std::min(lo.y, b.x.y), std::min(lo.z, b.x.z)};
-    hi = {std::max(hi.x, b.x.x), std::max(hi.y, b.x.y), std::max(hi.z, b.x.z)};
-  }
-  const double skin = neighbor->skin;
-  const double cell = 2.0 * rmax + skin;
-  int dims[3];
-  const double span[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
-  for (int d = 0; d < 3; d++)
-    dims[d] = std::max(1, std::min(1 << 10, static_cast<int>(span[d] / cell)));
-  std::unordered_map<long, std::vector<int>> grid;
-  auto cell_key = [&](int cx, int cy, int cz) {
-    return (static_cast<long>(cx) * dims[1] + cy) * dims[2] + cz;
-  };
-  std::vector<std::array<int, 3>> where(n);
-  for (int k = 0; k < n; k++) {
-    const double p[3] = {bodies[k].x.x - lo.x, bodies[k].x.y - lo.y, bodies[k].x.z - lo.z};
-    for (int d = 0; d < 3; d++)
-      where[k][d] = span[d] > 0.0 ? std::min(dims[d] - 1, static_cast<int>(p[d] / span[d] * dims[d])) : 0;
-    grid[cell_key(where[k][0], where[k][1], where[k][2])].push_back(k);
-  }
-  const int nlocal_bodies = nlocal_body_count;
-  for (int a = 0; a < nlocal_bodies; a++) {
-    const auto &c = where[a];
-    for (int dx = -1; dx <= 1; dx++)
-      for (int dy = -1; dy <= 1; dy++)
-        for (int dz = -1; dz <= 1; dz++) {
-          const int cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
-          if (cx < 0 || cy < 0 || cz < 0 || cx >= dims[0] || cy >= dims[1] || cz >= dims[2])
-            continue;
-          auto it = grid.find(cell_key(cx, cy, cz));
-          if (it == grid.end()) continue;
-          for (int b : it->second) {
-            if (b == a || (b < nlocal_bodies && b < a)) continue;
-            const double reach = bodies[a].r + bodies[b].r + skin;
-            if (pkddem::norm2(bodies[b].x - bodies[a].x) < reach * reach) pairs.emplace_back(a, b);
-          }
-        }
-  }
-}
-
 void FixHsdem::check_skin(double dt)
 {
   // Every atom must stay within skin/2 of where it was at the last re-neighboring for the whole
@@ -466,8 +414,10 @@ void FixHsdem::drift(double dt)
     shared.push_back(i >= nlocal || shared_local(i, margin));
   }
   if (nall == nlocal) nlocal_body_count = static_cast<int>(bodies.size());
+  // Pairs that can touch within the drift: every atom moves at most skin/2 (checked), so pairs
+  // closer than r_i + r_j + skin, at least one of them local.
   std::vector<std::pair<int, int>> pairs;
-  candidate_pairs(bodies, pairs);
+  pkddem::hsdem_candidate_pairs(bodies, nlocal_body_count, neighbor->skin, pairs);
 
   walls.clear();
   for (auto *wall : wall_fixes)
@@ -668,58 +618,33 @@ void FixHsdem::event_key(const HsdemDrift &engine, const HsdemEvent &ev, double 
   key[4] = static_cast<double>(comm->me);
 }
 
-// Executes the event here and describes what changed for every rank: per body, its tag, the
-// time, whether it merged away, its new mass, radius, velocity and spin, the jump of its
-// position (a merged body moves to the centre of mass) and the tag of its partner.
+// Executes the event here and describes what changed for every rank.
 void FixHsdem::pack_event(HsdemDrift &engine, const HsdemEvent &ev, std::vector<double> &out)
 {
-  const int involved[2] = {ev.i, ev.j};
-  Vec3 before[2];
-  for (int k = 0; k < 2; k++) {
-    const int b = involved[k];
-    if (b < 0) continue;
-    before[k] = engine.body(b).x + (ev.t - engine.body_time(b)) * engine.body(b).v;
+  for (const auto &change : engine.execute_and_describe(ev, executed_here)) {
+    out.resize(out.size() + HsdemBodyChange::kSize);
+    change.pack(out.data() + out.size() - HsdemBodyChange::kSize);
   }
-  const std::vector<int> changed = engine.execute(ev);
-  for (int b : changed) {
-    const int which = (b == ev.i) ? 0 : 1;
-    const HardSphere &s = engine.body(b);
-    const int partner = (b == ev.i) ? ev.j : ev.i;
-    const Vec3 jump = s.x - before[which];
-    const double record[BODY_MESSAGE] = {
-        static_cast<double>(engine.tag(b)), engine.body_time(b),
-        static_cast<double>(engine.dead()[b]), s.m, s.r, s.v.x, s.v.y, s.v.z, s.w.x, s.w.y,
-        s.w.z, jump.x, jump.y, jump.z,
-        partner >= 0 ? static_cast<double>(engine.tag(partner)) : -1.0};
-    out.insert(out.end(), record, record + BODY_MESSAGE);
-  }
-  executed_here = changed;
 }
 
 // Every copy of a changed atom on this rank (ghosts, periodic images) takes the new state.
 void FixHsdem::apply_event(HsdemDrift &engine, const std::vector<double> &message)
 {
-  for (std::size_t at = 0; at + BODY_MESSAGE <= message.size(); at += BODY_MESSAGE) {
-    const double *r = &message[at];
-    const auto tag = static_cast<tagint>(r[0]);
-    const double t = r[1];
-    int i = atom->map(tag);
-    for (; i >= 0; i = atom->sametag[i]) {
+  for (std::size_t at = 0; at + HsdemBodyChange::kSize <= message.size();
+       at += HsdemBodyChange::kSize) {
+    const HsdemBodyChange change = HsdemBodyChange::unpack(&message[at]);
+    for (int i = atom->map(static_cast<tagint>(change.tag)); i >= 0; i = atom->sametag[i]) {
       const int k = body_of_atom[i];
       if (k < 0) continue;
       if (std::find(executed_here.begin(), executed_here.end(), k) != executed_here.end())
         continue;
-      if (r[2] != 0.0) {
+      if (change.dead) {
         engine.kill_body(k);
         continue;
       }
-      HardSphere s = engine.body(k);
-      s.x = s.x + (t - engine.body_time(k)) * s.v + Vec3{r[11], r[12], r[13]};
-      s.v = {r[5], r[6], r[7]};
-      s.w = {r[8], r[9], r[10]};
-      s.m = r[3];
-      s.r = r[4];
-      engine.set_body(k, s, t, nearest_copy(engine, static_cast<tagint>(r[14]), s.x));
+      const HardSphere s = engine.changed_state(k, change);
+      engine.set_body(k, s, change.t,
+                      nearest_copy(engine, static_cast<tagint>(change.partner_tag), s.x));
     }
   }
   executed_here.clear();
