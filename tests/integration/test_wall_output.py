@@ -5,15 +5,16 @@ wall/pkd/atom, the vtk keyword's wall files, and stl smooth-angle.
    (as the force on the wall, -m g z) and its torque about that wall's origin, one contact; the
    untouched wall's row is 0; the global vector is the rows' sum to the bit; the per-atom
    compute gives each sphere's contact and the force on it, and its sum over atoms is minus the
-   vector's force; 1 rank and 2 (one sphere on each) print the same numbers.
+   vector's force; 1 rank and 2 (one sphere on each) print the same numbers. An STL mesh's row
+   has its torque about the mesh's origin shift.
 2. A bed of spheres against a floor and a silo wall (two walls) and an STL mesh (another fix):
    rows, vector and compute agree through 1 and 2 ranks and a restart.
 3. vtk: every wall type, moving, written at setup and every N steps: each file parses, its
    points lie on their walls (the cell field names the wall), a moving wall's points move by
    v t, an STL mesh's too; 2 ranks write the same file as 1.
 4. stl smooth-angle: a sphere in a 40-degree concave crease touches both faces at the default
-   30 degrees, one at smooth-angle 45.
-5. Bad input: ERRORs naming the keyword and value.
+   30 degrees (and at 39), one at smooth-angle 45 (on 1 and 2 ranks).
+5. Bad input: ERRORs naming the keyword and value (two of them on 2 ranks too).
 """
 
 import math
@@ -538,12 +539,13 @@ def case_smooth_angle_keyword():
     nb = math.hypot(bx, bz)
     cx, cz = dist * bx / nb, dist * bz / nb
     got = {}
-    for opts in ("", "smooth-angle 39", "smooth-angle 45"):
+    for opts, n in (("", 1), ("smooth-angle 39", 1), ("smooth-angle 45", 1),
+                    ("smooth-angle 45", 2)):
         r = pkdtest.run(CREASE_DECK.format(cx=cx, cz=cz, opts=opts),
-                        f"wall_output/crease_{opts.replace(' ', '_') or 'default'}",
-                        files={"crease.stl": stl})
-        got[opts or "default"] = r["contacts"]
-    assert got == {"default": 2.0, "smooth-angle 39": 2.0, "smooth-angle 45": 1.0}, got
+                        f"wall_output/crease_{opts.replace(' ', '_') or 'default'}_{n}",
+                        nprocs=n, files={"crease.stl": stl})
+        got[f"{opts or 'default'} ({n} rank{'s' if n > 1 else ''})"] = r["contacts"]
+    assert list(got.values()) == [2.0, 2.0, 1.0, 1.0], got
     return f"contacts: {got}"
 
 
@@ -593,7 +595,16 @@ def case_bad_input_fails():
         work.mkdir(parents=True, exist_ok=True)
         (work / "roof.stl").write_text(ROOF)
     n = pkdtest.malformed_decks_fail(full, "wall_output/bad")
-    return f"{n} ERRORs"
+    # on 2 ranks: rank 0's ERROR (it alone writes the files) ends the job
+    problems = []
+    for name, extra, expected in (cases[4], cases[12]):
+        r = pkdtest.run(BAD.format(extra=extra), f"wall_output/bad/{name}", nprocs=2,
+                        check=False)
+        problem = pkdtest.malformed_input_problem(name + "_2ranks", r, None, expected)
+        if problem:
+            problems.append(problem)
+    assert not problems, "\n".join(problems)
+    return f"{n} ERRORs on 1 rank, 2 on 2 ranks"
 
 
 if __name__ == "__main__":
