@@ -84,6 +84,7 @@ fix g all gravity {g} vector 0 0 -1
 fix 1 all nve/sphere
 compute wa all wall/pkd/atom w
 compute sum_wa all reduce sum c_wa[1] c_wa[2] c_wa[3] c_wa[4]
+fix rows all ave/time 100 1 100 f_w[3] f_w[7] mode vector file rows.txt
 thermo_style custom step f_w[1][3] f_w[2][3] c_sum_wa[4]
 thermo 1000
 timestep {h:.17g}
@@ -100,7 +101,12 @@ def two_spheres(nprocs):
     deck += print_rows("w", 3, "wa", atoms=(1, 2))
     r = pkdtest.run(deck, f"wall_output/two_{nprocs}", nprocs=nprocs,
                     files={"three.walls": THREE_WALLS})
-    return values(r, "")
+    out = values(r, "")
+    # fix ave/time mode vector: the last block, a row per wall (its z force and contacts)
+    lines = [ln.split() for ln in (r.workdir / "rows.txt").read_text().splitlines()
+             if ln.strip() and not ln.startswith("#")]
+    out["ave_time"] = [[float(v) for v in ln[1:]] for ln in lines[-3:]]
+    return out
 
 
 def case_rows_per_wall():
@@ -127,9 +133,14 @@ def case_rows_per_wall():
         assert v[atom][1:] == [-f for f in v[row][:3]], f"{atom}: {v[atom]} vs {row} {v[row]}"
     assert v["sum_wa"][1:] == [-f for f in v["vec"][:3]] and v["sum_wa"][0] == v["vec"][6], \
         f"compute sum {v['sum_wa']} vs vector {v['vec']}"
+    for k, row in enumerate(v["ave_time"]):
+        want = (v[f"row{k + 1}"][2], v[f"row{k + 1}"][6])
+        assert abs(row[0] - want[0]) <= 1e-5 * abs(want[0]) and row[1] == want[1], \
+            f"fix ave/time row {k + 1}: {row}, the array's {want}"
     assert out[1] == out[2], f"1 rank {out[1]} vs 2 ranks {out[2]}"
     return (f"rows {v['row1'][2]:.6g} and {v['row2'][2]:.6g} N (-m g: {-ma * G:.6g}, "
-            f"{-mb * G:.6g}), third 0; vector = sum, compute = -vector, 1 = 2 ranks, bitwise")
+            f"{-mb * G:.6g}), third 0; vector = sum, compute = -vector, fix ave/time's rows, "
+            f"1 = 2 ranks, bitwise")
 
 
 SQUARE = """solid square

@@ -1,23 +1,11 @@
-/* pkddem: the engine API that pair_ssdem, fix_ssdem_state, fix_wall_pkd, fix_gravity_tree and
-   fix_hsdem use where LAMMPS versions and LIGGGHTS 3.8 differ, under one set of names
-   (LAMMPS_NS::pkdcompat). For LAMMPS each is the member call it names, in the form of the
-   LAMMPS being built against: releases after 29 Sep 2021 replaced several of these calls, and
-   the form these headers have is told by PKDDEM_HAS_<API> (1: the newer form, as in the
-   22 Jul 2025 wheel; 0: the older, as in 29 Sep 2021), which cmake/PkddemLammps.cmake finds by
-   compiling a line of each against the headers. A build with PKDDEM_LIGGGHTS=1
-   (src/LIGGGHTS/CMakeLists.txt) takes them, and the modern conveniences LIGGGHTS lacks
-   (utils::, fmt-style errors), from src/LIGGGHTS/liggghts_compat.h. What no function can hide
-   is in `#if PKDDEM_LIGGGHTS` blocks of the adapters themselves. */
-#ifndef PKDDEM_ENGINE_COMPAT_H
-#define PKDDEM_ENGINE_COMPAT_H
-
-#ifndef PKDDEM_LIGGGHTS
-#define PKDDEM_LIGGGHTS 0
-#endif
-
-#if PKDDEM_LIGGGHTS
-#include "liggghts_compat.h"
-#else
+/* pkddem: LAMMPS's side of engine_compat.h (the LIGGGHTS side, liggghts_compat.h, is beside
+   it): each pkdcompat:: function is the member call it names, in the form of the LAMMPS being
+   built against. Releases after 29 Sep 2021 replaced several of these calls; the form these
+   headers have is told by PKDDEM_HAS_<API> (1: the newer form, as in the 22 Jul 2025 wheel; 0:
+   the older, as in 29 Sep 2021), which cmake/PkddemLammps.cmake finds by compiling a line of
+   each against the headers. */
+#ifndef PKDDEM_LAMMPS_COMPAT_H
+#define PKDDEM_LAMMPS_COMPAT_H
 
 #include "atom.h"
 #include "comm.h"
@@ -293,43 +281,6 @@ template <typename... Args>
     }
     throw;
   }
-}
-
-}    // namespace pkdcompat
-}    // namespace LAMMPS_NS
-
-#endif    // PKDDEM_LIGGGHTS
-
-// For both engines:
-#include "update.h"
-#include <cstdio>
-#include <cstdlib>
-#include <string>
-namespace LAMMPS_NS {
-namespace pkdcompat {
-
-// a potential (material) file: as named, else its file name in the folder $LAMMPS_POTENTIALS,
-// or "" if neither is readable. The engine's own lookup does both, except where a distribution
-// fixed the folder (Debian's LAMMPS looks in /usr/share/lammps/potentials only): then the
-// folder of $LAMMPS_POTENTIALS is looked in here.
-inline std::string potential_file_path(const std::string &name)
-{
-  const std::string found = utils::get_potential_file_path(name);
-  if (!found.empty()) return found;
-  const char *folder = std::getenv("LAMMPS_POTENTIALS");
-  if (!folder || !*folder) return "";
-  const std::string path = std::string(folder) + "/" + name.substr(name.find_last_of('/') + 1);
-  FILE *fp = std::fopen(path.c_str(), "r");
-  if (!fp) return "";
-  std::fclose(fp);
-  return path;
-}
-
-// the simulation time at step `step`: LAMMPS keeps it as atime at step atimestep (reset when
-// the timestep changes), so walls moving in time keep moving smoothly across a `timestep` change
-inline double simulation_time(const Update *update, bigint step)
-{
-  return update->atime + static_cast<double>(step - update->atimestep) * update->dt;
 }
 
 }    // namespace pkdcompat
