@@ -39,7 +39,7 @@ add_library(pkddemplugin MODULE
 set_target_properties(pkddemplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_include_directories(pkddemplugin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(pkddemplugin PRIVATE pkddem_core LAMMPS::lammps)
-# engine_compat.h chooses between LAMMPS API generations by these (cmake/PkddemLammps.cmake)
+# engine/lammps_compat.h chooses between LAMMPS API generations by these (cmake/PkddemLammps.cmake)
 target_compile_definitions(pkddemplugin PRIVATE
   PKDDEM_LAMMPS_VERSION_NUMBER=${PKDDEM_LAMMPS_VERSION_NUMBER} ${PKDDEM_LAMMPS_API_DEFINES})
 

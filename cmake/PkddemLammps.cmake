@@ -1,10 +1,10 @@
 # Which LAMMPS pkddemplugin.so is built against: defines the imported target LAMMPS::lammps
 # (headers, compile definitions, MPI; the library where one is known) and
 #   PKDDEM_LAMMPS_VERSION_STRING  "29 Sep 2021": the registered plugin version (version_pkddem.h)
-#   PKDDEM_LAMMPS_VERSION_NUMBER  20210929: for engine_compat.h's choices between API generations
+#   PKDDEM_LAMMPS_VERSION_NUMBER  20210929: for engine/lammps_compat.h's choices between API generations
 #   PKDDEM_LAMMPS_KIND            wheel | source | installed
 #   PKDDEM_LAMMPS_API_DEFINES     PKDDEM_HAS_<API>=0/1: which generation of each engine call this
-#                                 LAMMPS's headers have (engine_compat.h chooses by them)
+#                                 LAMMPS's headers have (engine/lammps_compat.h chooses by them)
 # Three ways (docs/install.md):
 #   -DLAMMPS_SOURCE_DIR=/path/to/lammps/src   a LAMMPS source tree (LAMMPS's plugin convention):
 #       headers and version.h from there; the library from -DLAMMPS_LIBRARY=.../liblammps.so or
@@ -228,7 +228,7 @@ endif()
 message(STATUS "pkddem: building against LAMMPS ${PKDDEM_LAMMPS_VERSION_STRING} "
   "(${PKDDEM_LAMMPS_KIND}: ${_where}), MPI ${MPI_CXX_COMPILER}")
 
-# Which generation of each API engine_compat.h calls these headers have: LAMMPS after 2021 replaced
+# Which generation of each API engine/lammps_compat.h calls these headers have: LAMMPS after 2021 replaced
 # several calls (neighbor->request + requests[i]->flags by add_request, forward_comm_fix by
 # forward_comm overloads, ...) over more than one release, so each is tested on the headers
 # themselves rather than guessed from the version. Cached; tested again for another LAMMPS.
@@ -295,5 +295,5 @@ foreach(name ${_api_names})
 endforeach()
 if(_api_old)
   string(REPLACE ";" ", " _api_old "${_api_old}")
-  message(STATUS "pkddem: this LAMMPS has the older form of: ${_api_old} (engine_compat.h)")
+  message(STATUS "pkddem: this LAMMPS has the older form of: ${_api_old} (engine/lammps_compat.h)")
 endif()

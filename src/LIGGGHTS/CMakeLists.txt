@@ -25,8 +25,8 @@ include("${PKDDEM_SRC}/../cmake/PkddemCore.cmake")
 pkddem_add_core(pkddem_core_liggghts "${PKDDEM_SRC}")
 
 # The adapters, the LAMMPS plugin's own sources compiled for LIGGGHTS (PKDDEM_LIGGGHTS: their
-# engine differences are in USER-PKDDEM/engine_compat.h, which then includes liggghts_compat.h
-# from here), and the launcher that registers them.
+# engine differences are in USER-PKDDEM/engine/, whose engine_compat.h then takes
+# liggghts_compat.h), and the launcher that registers them (from USER-PKDDEM/pkddem_styles.h).
 add_executable(pkddem-liggghts
   main.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/pair_ssdem.cpp
@@ -35,8 +35,7 @@ add_executable(pkddem-liggghts
   ${PKDDEM_SRC}/USER-PKDDEM/fix_gravity_tree.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/fix_hsdem.cpp
   ${PKDDEM_SRC}/USER-PKDDEM/compute_wall_pkd_atom.cpp)
-target_include_directories(pkddem-liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
+target_include_directories(pkddem-liggghts PRIVATE ${PKDDEM_SRC}/USER-PKDDEM ${LIGGGHTS_INCLUDE_DIR})
 target_compile_definitions(pkddem-liggghts PRIVATE PKDDEM_LIGGGHTS=1
   PKDDEM_VERSION="${PROJECT_VERSION}" OMPI_SKIP_MPICXX)
 # LIGGGHTS's headers are old code: keep its warnings out, ours in

@@ -3,12 +3,7 @@
    instance from the command line (every LIGGGHTS option passes through), adds pkddem's
    creators to those maps and runs the input script, as /usr/bin/liggghts does. */
 
-#include "compute_wall_pkd_atom.h"
-#include "fix_gravity_tree.h"
-#include "fix_hsdem.h"
-#include "fix_ssdem_state.h"
-#include "fix_wall_pkd.h"
-#include "pair_ssdem.h"
+#include "pkddem_styles.h"
 
 #include "force.h"
 #include "input.h"
@@ -43,28 +38,48 @@ template <ComputeMap *Modify::*Member> struct ComputeMapAccess {
 };
 template struct ComputeMapAccess<&Modify::compute_map>;
 
-static void register_styles(LAMMPS *lmp)
-{
-  (*lmp->force->pair_map)["ssdem"] = &PairSSDEM::creator;
-  FixMap &fixes = *fix_map_of(*lmp->modify);
-  fixes[FixSsdemState::STYLE] = &FixSsdemState::creator;
-  fixes["wall/pkd"] = &FixWallPkd::creator;
-  fixes["gravity/tree"] = &FixGravityTree::creator;
-  fixes["hsdem"] = &FixHsdem::creator;
-  (*compute_map_of(*lmp->modify))["wall/pkd/atom"] = &ComputeWallPkdAtom::creator;
-}
+// pkddem_styles.h's table into LIGGGHTS's style maps, and the names for the banner
+class LauncherRegistry {
+ public:
+  explicit LauncherRegistry(LAMMPS *lmp) : lmp_(lmp) {}
+  template <class Style> void pair(const char *name, const char *)
+  {
+    (*lmp_->force->pair_map)[name] = &Style::creator;
+    note("pair_style", name);
+  }
+  template <class Style> void fix(const char *name, const char *)
+  {
+    (*fix_map_of(*lmp_->modify))[name] = &Style::creator;
+    if (name[0] >= 'a' && name[0] <= 'z') note("fix", name);    // not the internal ones
+  }
+  template <class Style> void compute(const char *name, const char *)
+  {
+    (*compute_map_of(*lmp_->modify))[name] = &Style::creator;
+    note("compute", name);
+  }
+  const std::string &names() const { return names_; }
+
+ private:
+  void note(const char *kind, const char *name)
+  {
+    names_ += (names_.empty() ? "" : ", ") + std::string(kind) + " " + name;
+  }
+  LAMMPS *lmp_;
+  std::string names_;
+};
 
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
   LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
-  register_styles(lmp);
+  LauncherRegistry registry(lmp);
+  add_pkddem_styles(registry);
   int me = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   if (me == 0) {
-    const char *line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: pair_style ssdem, fix wall/pkd, fix gravity/tree, fix hsdem, compute wall/pkd/atom\n";
-    if (lmp->screen) std::fputs(line, lmp->screen);
-    if (lmp->logfile) std::fputs(line, lmp->logfile);
+    const std::string line = "pkddem " PKDDEM_VERSION " for LIGGGHTS: " + registry.names() + "\n";
+    if (lmp->screen) std::fputs(line.c_str(), lmp->screen);
+    if (lmp->logfile) std::fputs(line.c_str(), lmp->logfile);
   }
   lmp->input->file();
   delete lmp;

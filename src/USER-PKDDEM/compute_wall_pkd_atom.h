@@ -5,7 +5,7 @@
 #ifndef LMP_COMPUTE_WALL_PKD_ATOM_H
 #define LMP_COMPUTE_WALL_PKD_ATOM_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "compute.h"
 
 #include <string>

@@ -8,7 +8,7 @@
 
 #include "core/keyword_list.h"
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 
 #include "atom.h"
 #include "comm.h"

@@ -5,7 +5,7 @@
 #ifndef LMP_FIX_GRAVITY_TREE_H
 #define LMP_FIX_GRAVITY_TREE_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "fix.h"
 
 #include "core/gravity_tree.h"

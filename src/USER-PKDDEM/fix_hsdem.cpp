@@ -14,7 +14,7 @@
 #include "core/keyword_list.h"
 #include "core/ssdem_material.h"
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"

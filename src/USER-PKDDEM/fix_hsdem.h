@@ -6,7 +6,7 @@
 #ifndef LMP_FIX_HSDEM_H
 #define LMP_FIX_HSDEM_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "fix.h"
 
 #include "core/hsdem_drift.h"

@@ -9,7 +9,7 @@
 #ifndef LMP_FIX_SSDEM_STATE_H
 #define LMP_FIX_SSDEM_STATE_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "fix.h"
 
 #include "core/contact_history_store.h"

@@ -10,7 +10,7 @@
 #include "core/keyword_list.h"
 #include "core/wall_tessellation.h"
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"

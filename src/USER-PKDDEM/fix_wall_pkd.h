@@ -4,7 +4,7 @@
 #ifndef LMP_FIX_WALL_PKD_H
 #define LMP_FIX_WALL_PKD_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "fix.h"
 
 #include "core/mesh_surface.h"

@@ -3,7 +3,7 @@
 #ifndef LMP_PAIR_SSDEM_H
 #define LMP_PAIR_SSDEM_H
 
-#include "engine_compat.h"
+#include "engine/engine_compat.h"
 #include "pair.h"
 
 #include "core/contact_history_store.h"

@@ -1,6 +1,6 @@
-/* pkddem: LIGGGHTS 3.8's side of src/USER-PKDDEM/engine_compat.h, which includes it when
-   PKDDEM_LIGGGHTS=1. LIGGGHTS's API is LAMMPS's of about 2013; this header gives the shared
-   adapters (src/USER-PKDDEM/pair_ssdem.*, fix_ssdem_state.*, fix_wall_pkd.*,
+/* pkddem: LIGGGHTS 3.8's side of engine_compat.h (LAMMPS's, lammps_compat.h, is beside it),
+   which includes it when PKDDEM_LIGGGHTS=1. LIGGGHTS's API is LAMMPS's of about 2013; this
+   header gives the shared adapters (src/USER-PKDDEM/pair_ssdem.*, fix_ssdem_state.*, fix_wall_pkd.*,
    fix_gravity_tree.*, fix_hsdem.*) the modern names they use:
    - utils::numeric / inumeric / logical / bounds / sfread / get_potential_file_path /
      getsyserror;
