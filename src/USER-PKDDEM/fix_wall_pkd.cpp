@@ -235,21 +235,6 @@ void FixWallPkd::parse_inline(int narg, char **arg)
   walls.push_back(w);
 }
 
-// pkdgrav's name of a wall type
-static const char *wall_type_word(pkddem::WallType type)
-{
-  switch (type) {
-    case pkddem::WallType::Plane: return "plane";
-    case pkddem::WallType::Disk: return "disk";
-    case pkddem::WallType::Rectangle: return "rectangle";
-    case pkddem::WallType::Triangle: return "triangle";
-    case pkddem::WallType::CylinderInfinite: return "cylinder-infinite";
-    case pkddem::WallType::CylinderFinite: return "cylinder-finite";
-    case pkddem::WallType::Shell: return "shell";
-  }
-  return "wall";
-}
-
 std::string FixWallPkd::describe_mesh() const
 {
   return "the mesh of " + std::to_string(mesh->facet_count()) + " facets in " + walls_from +
@@ -259,7 +244,8 @@ std::string FixWallPkd::describe_mesh() const
 std::string FixWallPkd::describe_wall(std::size_t w) const
 {
   if (mesh && !hard) return describe_mesh();
-  std::string out = "wall " + std::to_string(w + 1) + " (" + wall_type_word(walls[w].geometry.type);
+  std::string out =
+      "wall " + std::to_string(w + 1) + " (" + pkddem::wall_type_name(walls[w].geometry.type);
   if (!walls_from.empty()) out += " of " + std::to_string(walls.size()) + " in " + walls_from;
   return out + ") of fix wall/pkd " + id;
 }

@@ -21,7 +21,7 @@ double wall_closing_bound(const WallSpec &wall, const Vec3 &v)
   const WallMotion &m = wall.motion;
   const WallGeometry &g = wall.geometry;
   double closing = norm(v) + norm(m.velocity) + std::fabs(m.osc_ampl) * 2.0 * kPi * m.osc_freq;
-  if (m.ang_speed != 0.0 && (g.type == WallType::Rectangle || g.type == WallType::Triangle))
+  if (m.ang_speed != 0.0 && turns_with_spin(g.type))
     closing += std::fabs(m.ang_speed) * (norm(g.vertex1) + norm(g.vertex2));
   return closing;
 }

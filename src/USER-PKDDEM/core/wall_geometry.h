@@ -14,6 +14,12 @@ namespace pkddem {
 
 enum class WallType { Plane, Disk, Rectangle, Triangle, CylinderInfinite, CylinderFinite, Shell };
 
+// The shapes that are not symmetric about their orient: a spin about it moves their surface.
+inline bool turns_with_spin(WallType type)
+{
+  return type == WallType::Rectangle || type == WallType::Triangle;
+}
+
 // Which part of a wall the nearest point lies on (rectangle: face, edges, corners; disk and
 // cylinders: face and rims; shell: face and rim).
 enum class WallFeature { Face, Edge, Corner, Rim };

@@ -70,6 +70,13 @@ const std::vector<std::string> &wall_type_names()
   return names;
 }
 
+const char *wall_type_name(WallType type)
+{
+  for (const auto &entry : wall_type_table())
+    if (entry.second == type) return entry.first.c_str();
+  return "wall";
+}
+
 // pkdgrav's tokens, with pair_coeff ssdem's material names beside pkdgrav's
 const std::vector<WallKeyword> &wall_keywords()
 {
@@ -335,7 +342,7 @@ WallGeometry wall_at(const WallSpec &wall, double t)
   if (m.osc_ampl != 0.0)
     g.origin += (m.osc_ampl * (std::sin(2.0 * kPi * m.osc_freq * t + m.osc_phase) -
                                std::sin(m.osc_phase))) * m.osc_vec;
-  if (m.ang_speed != 0.0 && (g.type == WallType::Rectangle || g.type == WallType::Triangle)) {
+  if (m.ang_speed != 0.0 && turns_with_spin(g.type)) {
     // the edges turn about orient through the origin (the corner they start from)
     g.vertex1 = rotate_about(g.vertex1, g.orient, m.ang_speed * t);
     g.vertex2 = rotate_about(g.vertex2, g.orient, m.ang_speed * t);
@@ -360,7 +367,7 @@ double wall_speed_bound(const WallSpec &wall)
   const WallMotion &m = wall.motion;
   const WallGeometry &g = wall.geometry;
   double speed = norm(m.velocity) + std::fabs(m.osc_ampl) * 2.0 * kPi * m.osc_freq;
-  if (m.ang_speed != 0.0 && (g.type == WallType::Rectangle || g.type == WallType::Triangle))
+  if (m.ang_speed != 0.0 && turns_with_spin(g.type))
     speed += std::fabs(m.ang_speed) * (norm(g.vertex1) + norm(g.vertex2));
   return speed;
 }

@@ -48,6 +48,7 @@ struct WallKeyword {
 const std::vector<WallKeyword> &wall_keywords();
 std::vector<std::string> wall_keyword_names();
 const std::vector<std::string> &wall_type_names();
+const char *wall_type_name(WallType type);    // pkdgrav's word for it
 
 // Reads the words of one wall, "type plane origin 0 0 0 orient 0 0 1 velocity ..." (the
 // leading "wall" of a file block already taken off), with the keywords of wall_keywords().
