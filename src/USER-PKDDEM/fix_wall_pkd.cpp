@@ -42,14 +42,13 @@ static std::vector<std::string> fix_wall_types()
   return types;
 }
 
-// An STL mesh's keywords: its scale and shift, and the walls' motion (but for ang-speed),
-// material and display keywords; the triangles are its geometry.
+// An STL mesh's keywords: its scale and shift, the axis of its spin (orient, through the
+// shift), and the walls' motion, material and display keywords; the triangles are its geometry.
 static std::vector<std::string> stl_keywords()
 {
-  std::vector<std::string> valid = {"scale", "origin", "smooth-angle"};
+  std::vector<std::string> valid = {"scale", "origin", "smooth-angle", "orient"};
   for (const pkddem::WallKeyword &k : pkddem::wall_keywords())
-    if (k.kind != pkddem::WallKeywordKind::Geometry && std::string(k.name) != "ang-speed")
-      valid.emplace_back(k.name);
+    if (k.kind != pkddem::WallKeywordKind::Geometry) valid.emplace_back(k.name);
   return valid;
 }
 
@@ -184,8 +183,6 @@ void FixWallPkd::parse_inline(int narg, char **arg)
       } else {
         // a wall keyword and its values, for parse_wall
         const std::string &key = words[k];
-        if (key == "ang-speed")
-          error->all(FLERR, "Fix wall/pkd stl: ang-speed is not supported for meshes");
         const std::vector<std::string> valid = stl_keywords();
         if (std::find(valid.begin(), valid.end(), key) == valid.end())
           error->all(FLERR, "Fix wall/pkd stl: unknown keyword {}; valid keywords: {}; and "
@@ -220,8 +217,14 @@ void FixWallPkd::parse_inline(int narg, char **arg)
     if (!mesh_problem.empty()) error->all(FLERR, "Fix wall/pkd: {}: {}", path, mesh_problem);
     mesh->set_smooth_angle(smooth_angle_deg * 3.14159265358979323846 / 180.0);
     mesh_spec = common;
-    // the mesh's torque is about its origin shift, which moves with it
+    // the mesh's torque is about its origin shift, which moves with it; it spins about orient
+    // through it
     mesh_spec.geometry.origin = shift;
+    for (std::size_t v = 0; v < mesh->vertex_count(); v++) {
+      const Vec3 r = mesh->vertex(static_cast<int>(v)) - shift;
+      const Vec3 off_axis = r - pkddem::dot(r, mesh_spec.geometry.orient) * mesh_spec.geometry.orient;
+      mesh_spin_reach = std::max(mesh_spin_reach, pkddem::norm(off_axis));
+    }
     return;
   }
 
@@ -233,6 +236,18 @@ void FixWallPkd::parse_inline(int narg, char **arg)
                problem.rfind("unknown wall keyword", 0) == 0 ? "; and the fix's own: vtk N FILE"
                                                              : "");
   walls.push_back(w);
+}
+
+// fix hsdem's hard collisions see a mesh's facets as triangle walls of their own, each moved
+// by the mesh's motion: a spin would turn each about its own corner, not the mesh about its
+// origin
+void FixWallPkd::make_hard()
+{
+  if (mesh && mesh_spec.motion.ang_speed != 0.0)
+    error->all(FLERR, "Fix hsdem: walls: fix wall/pkd {} spins an STL mesh (ang-speed {}), which "
+               "fix hsdem does not follow: its hard collisions see the facets as triangles of "
+               "their own", id, mesh_spec.motion.ang_speed);
+  hard = true;
 }
 
 std::string FixWallPkd::describe_mesh() const
@@ -291,7 +306,9 @@ void FixWallPkd::init()
     if (!problem.empty())
       error->all(FLERR, "Fix wall/pkd: {}: {}; {} is a soft wall (pair_style ssdem)", key,
                  problem, describe_wall(w));
-    wall_speed_bound = std::max(wall_speed_bound, pkddem::wall_speed_bound(walls[w]));
+    wall_speed_bound = std::max(wall_speed_bound,
+                                mesh ? pkddem::wall_speed_bound(mesh_spec, mesh_spin_reach)
+                                     : pkddem::wall_speed_bound(walls[w]));
     for (int t = 1; t <= ntypes; t++) {
       pkddem::SsdemMaterial m = pair->type_material(t);
       given.apply_given(m);
@@ -363,8 +380,7 @@ void FixWallPkd::write_vtk()
   const Vec3 lo = Vec3::load(domain->boxlo), hi = Vec3::load(domain->boxhi);
   pkddem::Tessellation surfaces;
   if (mesh) {
-    const pkddem::WallGeometry now = pkddem::wall_at(mesh_spec, time);
-    pkddem::tessellate_mesh(*mesh, now.origin - mesh_spec.geometry.origin, 1, surfaces);
+    pkddem::tessellate_mesh(*mesh, pkddem::wall_pose_at(mesh_spec, time), 1, surfaces);
   } else {
     for (std::size_t w = 0; w < walls.size(); w++)
       pkddem::tessellate_wall(walls[w], time, lo, hi, static_cast<int>(w) + 1, surfaces);
@@ -482,15 +498,15 @@ void FixWallPkd::mesh_contacts(bool advance)
   const double dt = update->dt;
   const double time = pkdcompat::simulation_time(update, update->ntimestep);
   const double fatal = pair->overlap_error_fraction();
-  // the mesh only translates (no ang-speed): its frame is shifted by the origin's motion
+  // the mesh's frame is its frame at time 0 (the grid's), moved and turned by its motion
+  const pkddem::WallPose pose = pkddem::wall_pose_at(mesh_spec, time);
   const pkddem::WallGeometry now = pkddem::wall_at(mesh_spec, time);
-  const Vec3 shift = now.origin - mesh_spec.geometry.origin;
-  const Vec3 no_spin{};
+  const Vec3 spin = pkddem::wall_spin(mesh_spec);
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const Vec3 centre = Vec3::load(x[i]);
-    mesh->contacts(centre - shift, radius[i], mesh_found);
+    mesh->contacts(pose.to_body(centre), radius[i], mesh_found);
     if (!pkddem::assign_mesh_slots(*mesh, mesh_found, history[i], pkddem::kMeshSlotsPerAtom,
                                    mesh_slot_of))
       pkdcompat::error_one(lmp, FLERR, "Fix wall/pkd: atom {} touches {} in {} places at step "
@@ -511,13 +527,14 @@ void FixWallPkd::mesh_contacts(bool advance)
                    "wall's own kn keyword, else the atom type's pair_coeff kn)", atom->tag[i],
                    describe_mesh(), touch.overlap / radius[i], touch.overlap,
                    update->ntimestep, fatal);
-      const Vec3 point = touch.point + shift;
+      const Vec3 point = pose.from_body(touch.point);
+      const Vec3 normal = pose.turn(touch.normal);
       double *slot = history[i] + mesh_slot_of[k] * pkddem::kMeshSlotDoubles + 2;
       SsdemHistory h = SsdemHistory::unpack(slot);
       SsdemContact c;
       const Vec3 wall_v = pkddem::wall_velocity_at(mesh_spec, now, point, time);
-      pkddem::ssdem_wall_contact_dynamic(terms, params[type[i]], s, touch.normal, touch.overlap,
-                                         wall_v, no_spin, h, dt, advance, c);
+      pkddem::ssdem_wall_contact_dynamic(terms, params[type[i]], s, normal, touch.overlap,
+                                         wall_v, spin, h, dt, advance, c);
       if (advance) h.pack(slot);
 
       apply_contact(i, 0, c, point - now.origin);

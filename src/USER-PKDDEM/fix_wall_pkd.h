@@ -34,7 +34,7 @@ class FixWallPkd : public Fix {
 
   // fix hsdem collides its spheres with these walls as hard surfaces: the wall then applies no
   // soft-contact forces and needs no pair style.
-  void make_hard() { hard = true; }
+  void make_hard();
   const std::vector<pkddem::WallSpec> &wall_specs() const { return walls; }
   // "wall 2 (cylinder-finite) of fix wall/pkd ID", for messages; w counts from 0
   std::string describe_wall(std::size_t w) const;
@@ -70,6 +70,7 @@ class FixWallPkd : public Fix {
   // an STL file as one mesh wall (soft contacts): its facets, its motion and material
   std::unique_ptr<pkddem::MeshSurface> mesh;
   pkddem::WallSpec mesh_spec;
+  double mesh_spin_reach = 0.0;    // the mesh's farthest vertex from its spin axis
   double mesh_grid_reach = -1.0;    // the sphere radius the mesh's search grid was sized for
   std::vector<pkddem::MeshContact> mesh_found;
   std::vector<int> mesh_slot_of;

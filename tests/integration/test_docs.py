@@ -142,11 +142,9 @@ def test_wall_file_keywords():
 
 
 def test_stl_keywords():
-    """The page: 'the motion keywords but ang-speed, the material and display keywords, and'
-    its own."""
+    """The page: 'the motion, material and display keywords, and' its own."""
     page = "fix_wall_pkd.md"
-    words = (group(page, "stl keywords") +
-             [k for k in group(page, "motion keywords") if k != "ang-speed"] +
+    words = (group(page, "stl keywords") + group(page, "motion keywords") +
              group(page, "material keywords") + group(page, "display keywords"))
     return same_sets("fix wall/pkd stl keywords", words,
                      error_list("stl_keyword", extra="fix w all wall/pkd stl mesh.stl bogus 1"))

@@ -355,8 +355,91 @@ def case_too_many_contacts_fails():
     return "ERROR: " + next(line for line in text.splitlines() if "more than the" in line)[:160]
 
 
+def rectangle_stl(nx, ny, lx, ly, name):
+    """A grid of nx x ny squares over [0, lx] x [0, ly] in z = 0, a corner at the file's origin,
+    each split along a diagonal, as an ASCII STL file; returns its path."""
+    out = [f"solid {name}"]
+    for i in range(nx):
+        for j in range(ny):
+            x0, x1, y0, y1 = lx * i / nx, lx * (i + 1) / nx, ly * j / ny, ly * (j + 1) / ny
+            for tri in (((x0, y0), (x1, y0), (x1, y1)), ((x0, y0), (x1, y1), (x0, y1))):
+                out += ["facet normal 0 0 1", "outer loop"]
+                out += [f"vertex {p[0]:.17g} {p[1]:.17g} 0" for p in tri]
+                out += ["endloop", "endfacet"]
+    out.append(f"endsolid {name}")
+    MESH_DIR.mkdir(parents=True, exist_ok=True)
+    path = MESH_DIR / f"{name}.stl"
+    path.write_text("\n".join(out) + "\n")
+    return path
+
+
+def case_spinning_mesh_is_the_spinning_rectangle():
+    """A flat rectangle of 32 facets spinning (ang-speed 3 rad/s about z through its corner, and
+    drifting at 2 cm/s) under a sphere that lands on it: the sphere is dragged round with it by
+    friction, slides off its edge and falls, as on the analytic `rectangle` with the same
+    motion: the same trajectory to round-off (a flat mesh is the plane; its spin the wall's).
+    Without its spin the mesh leaves the sphere more than R elsewhere: the comparison sees the
+    spin. The mesh's VTK frames hold its corners where the rectangle's are."""
+    lx, ly, corner = 0.08, 0.04, (-0.04, -0.02)
+    motion = "ang-speed 3 velocity 0.02 0 0"
+    mesh_path = rectangle_stl(8, 2, lx, ly, "spin_rect")
+    walls = {"rectangle": (f"rectangle origin {corner[0]} {corner[1]} 0 vertex1 {lx} 0 0 "
+                           f"vertex2 0 {ly} 0 {motion}"),
+             "mesh": f"stl {mesh_path} origin {corner[0]} {corner[1]} 0 {motion}",
+             "mesh_still": f"stl {mesh_path} origin {corner[0]} {corner[1]} 0 velocity 0.02 0 0"}
+    runs = {}
+    duration = 0.6
+    for kind, wall in walls.items():
+        vtk = f" vtk 4000 {kind}.*.vtk" if kind != "mesh_still" else ""
+        runs[kind] = wp.one_sphere(f"mesh_spin_{kind}", wall + vtk, (0.02, 0.0, 1.05 * R),
+                                   gravity=(0, 0, -1), mus=0.5, duration=duration, every=20,
+                                   box=2.5)
+    a, b, c = runs["rectangle"], runs["mesh"], runs["mesh_still"]
+    diff = float(np.max(np.abs(a["x"] - b["x"])))
+    moved = float(np.max(np.hypot(a["x"][:, 0] - 0.02, a["x"][:, 1])))
+    fell = float(a["x"][-1, 2])
+    still = float(np.max(np.abs(a["x"] - c["x"])))
+    assert moved > 0.5 * R, f"the sphere moved only {moved:.3g} m across the spinning rectangle"
+    assert fell < -R, f"the sphere did not fall off the rectangle (z {fell:.3g} m)"
+    assert diff < 1e-9 * R / 0.01, f"mesh vs rectangle: largest difference {diff:.3g} m"
+    assert still > R, f"the mesh without spin left the sphere only {still:.3g} m elsewhere"
+    # the VTK frames: the mesh's extreme points are the rectangle's corners, turned and moved
+    import test_wall_output as wo
+    frames = sorted((pkdtest.WORK / "mesh_spin_rectangle").glob("rectangle.*.vtk"))
+    assert len(frames) >= 3, frames
+    worst = 0.0
+    for frame in frames[1:]:
+        step = frame.name.split(".")[1]
+        rect, _, _ = wo.read_vtk(frame)
+        mesh, _, _ = wo.read_vtk(pkdtest.WORK / "mesh_spin_mesh" / f"mesh.{step}.vtk")
+        for p in rect:
+            worst = max(worst, min(math.dist(p, q) for q in mesh))
+    assert worst < 1e-12, f"a corner of the rectangle is {worst:.3g} m from every mesh point"
+    return (f"sphere dragged {moved * 100:.1f} cm and fell to z = {fell * 100:.1f} cm; mesh vs "
+            f"rectangle {diff:.1e} m (without the mesh's spin {still * 100:.1f} cm); VTK corners "
+            f"within {worst:.1e} m in {len(frames) - 1} frames")
+
+
+def case_spinning_mesh_refused_by_hsdem():
+    """fix hsdem sees a mesh's facets as triangle walls of their own: a spinning mesh in its
+    walls keyword is an ERROR naming the fix and the ang-speed, not a silent wrong spin."""
+    path = rectangle_stl(1, 1, 0.08, 0.04, "spin_rect_hard")
+    deck = (f"units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
+            f"region box block -0.2 0.2 -0.2 0.2 -0.2 0.2\ncreate_box 1 box\n"
+            f"create_atoms 1 single 0 0 0.05\nset atom 1 diameter 0.02 density 2500\n"
+            f"fix w all wall/pkd stl {path} ang-speed 2\nfix h all hsdem walls w\n"
+            f"fix 1 all nve/sphere\ntimestep 1e-4\nrun 10\n")
+    res = pkdtest.run(deck, "mesh_spin_hsdem", check=False)
+    text = res.error_text() or ""
+    assert res.returncode != 0 and "ang-speed 2" in text and "fix wall/pkd w" in text, \
+        res.output[-1500:]
+    return "ERROR: " + text[:150]
+
+
 if __name__ == "__main__":
     pkdtest.main([case_rest_overlap_is_the_planes, case_restitution_is_the_planes,
                   case_slide_across_edges_is_the_planes,
                   case_oblique_impact_across_the_diagonal, case_bed_ranks_and_restart,
-                  case_cost_10000_vs_100_facets, case_too_many_contacts_fails])
+                  case_cost_10000_vs_100_facets, case_too_many_contacts_fails,
+                  case_spinning_mesh_is_the_spinning_rectangle,
+                  case_spinning_mesh_refused_by_hsdem])

@@ -238,12 +238,53 @@ TEST(WallTessellation, MeshIsItsFacetsShifted)
       {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}}, {Vec3{0, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 0}}};
   ASSERT_EQ(mesh.build(tri), "");
   Tessellation t;
-  tessellate_mesh(mesh, {0, 0, 0.5}, 3, t);
+  WallPose shifted;
+  shifted.pivot = {0, 0, 0.5};
+  tessellate_mesh(mesh, shifted, 3, t);
   EXPECT_EQ(t.points.size(), 4u);    // welded
   EXPECT_EQ(t.triangles.size(), 2u);
   EXPECT_NEAR(t.area(), 1.0, 1e-15);
   for (const Vec3 &p : t.points) EXPECT_EQ(p.z, 0.5);
   for (int w : t.wall) EXPECT_EQ(w, 3);
+  // turned a quarter about z through (1, 0, 0): (0, 1, 0) goes to (0, -1, 0)... from the pivot
+  WallPose turned;
+  turned.pivot0 = turned.pivot = {1, 0, 0};
+  turned.angle = 0.5 * 3.14159265358979323846;
+  Tessellation r;
+  tessellate_mesh(mesh, turned, 3, r);
+  ASSERT_EQ(r.points.size(), 4u);
+  for (std::size_t v = 0; v < 4; v++) {
+    const Vec3 p = mesh.vertex(static_cast<int>(v));
+    const Vec3 want{1.0 - p.y, p.x - 1.0, p.z};
+    EXPECT_NEAR(norm(r.points[v] - want), 0.0, 1e-15) << v;
+  }
+  EXPECT_NEAR(r.area(), 1.0, 1e-15);
+}
+
+TEST(WallPose, TurnsAndShiftsAndGoesBack)
+{
+  WallSpec spin;
+  spin.geometry.origin = {1, 2, 3};
+  spin.geometry.orient = (1.0 / std::sqrt(3.0)) * Vec3{1, 1, 1};
+  spin.motion.velocity = {0.5, 0, 0};
+  spin.motion.ang_speed = 0.7;
+  const WallPose pose = wall_pose_at(spin, 2.0);
+  EXPECT_EQ(pose.pivot.x, 2.0);
+  EXPECT_NEAR(pose.angle, 1.4, 1e-15);
+  const Vec3 x{0.3, -2.0, 5.0};
+  EXPECT_NEAR(norm(pose.from_body(pose.to_body(x)) - x), 0.0, 1e-14);
+  // a point on the axis through the pivot only moves with the pivot
+  const Vec3 on_axis = spin.geometry.origin + 2.0 * spin.geometry.orient;
+  EXPECT_NEAR(norm(pose.from_body(on_axis) - (on_axis + Vec3{1.0, 0, 0})), 0.0, 1e-14);
+  // distances from the pivot are kept, and a direction turns as a difference of points
+  const Vec3 a{0, 0, 0}, b{1, -1, 2};
+  EXPECT_NEAR(norm(pose.from_body(b) - pose.from_body(a)), norm(b - a), 1e-14);
+  EXPECT_NEAR(norm(pose.turn(b - a) - (pose.from_body(b) - pose.from_body(a))), 0.0, 1e-14);
+  // without spin, a shift only
+  spin.motion.ang_speed = 0.0;
+  const WallPose still = wall_pose_at(spin, 2.0);
+  EXPECT_EQ(still.turn(b).x, b.x);
+  EXPECT_EQ(still.from_body(a).x, 1.0);
 }
 
 TEST(WallTessellation, VtkFileHoldsTheTriangles)

@@ -55,6 +55,14 @@ inline Vec3 select(bool c, const Vec3 &a, const Vec3 &b)
   return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
 }
 
+// Rotation of v by `angle` (radians, right-handed) about the unit vector unit_axis (Rodrigues):
+// exact, with trigonometry.
+inline Vec3 rotate_about(const Vec3 &v, const Vec3 &unit_axis, double angle)
+{
+  const double c = std::cos(angle), s = std::sin(angle);
+  return c * v + s * cross(unit_axis, v) + ((1.0 - c) * dot(unit_axis, v)) * unit_axis;
+}
+
 // The rotation that takes unit vector `from` to unit vector `to` about their common normal,
 // applied to v: v - ((from + to).v / (1 + cos)) (from + to) + 2 (from.v) to.
 // Exact, without trigonometry; undefined only for from == -to.

@@ -47,12 +47,6 @@ const WallKeyword *find_wall_keyword(const std::string &name)
   return nullptr;
 }
 
-Vec3 rotate_about(const Vec3 &v, const Vec3 &unit_axis, double angle)
-{
-  const double c = std::cos(angle), s = std::sin(angle);
-  return c * v + s * cross(unit_axis, v) + ((1.0 - c) * dot(unit_axis, v)) * unit_axis;
-}
-
 }    // namespace
 
 bool WallMotion::moves() const
@@ -350,6 +344,16 @@ WallGeometry wall_at(const WallSpec &wall, double t)
   return g;
 }
 
+WallPose wall_pose_at(const WallSpec &wall, double t)
+{
+  WallPose pose;
+  pose.pivot0 = wall.geometry.origin;
+  pose.pivot = wall_at(wall, t).origin;
+  pose.axis = wall.geometry.orient;
+  pose.angle = wall.motion.ang_speed * t;
+  return pose;
+}
+
 Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 &point, double t)
 {
   const WallMotion &m = wall.motion;
@@ -364,11 +368,15 @@ Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 
 
 double wall_speed_bound(const WallSpec &wall)
 {
-  const WallMotion &m = wall.motion;
   const WallGeometry &g = wall.geometry;
+  return wall_speed_bound(wall, turns_with_spin(g.type) ? norm(g.vertex1) + norm(g.vertex2) : 0.0);
+}
+
+double wall_speed_bound(const WallSpec &wall, double spin_reach)
+{
+  const WallMotion &m = wall.motion;
   double speed = norm(m.velocity) + std::fabs(m.osc_ampl) * 2.0 * kPi * m.osc_freq;
-  if (m.ang_speed != 0.0 && turns_with_spin(g.type))
-    speed += std::fabs(m.ang_speed) * (norm(g.vertex1) + norm(g.vertex2));
+  if (m.ang_speed != 0.0 && spin_reach > 0.0) speed += std::fabs(m.ang_speed) * spin_reach;
   return speed;
 }
 

@@ -243,11 +243,11 @@ void tessellate_wall(const WallSpec &wall, double t, const Vec3 &box_lo, const V
                       segments);
 }
 
-void tessellate_mesh(const MeshSurface &mesh, const Vec3 &shift, int tag, Tessellation &out)
+void tessellate_mesh(const MeshSurface &mesh, const WallPose &pose, int tag, Tessellation &out)
 {
   const int first = static_cast<int>(out.points.size());
   for (std::size_t v = 0; v < mesh.vertex_count(); v++)
-    add_point(out, mesh.vertex(static_cast<int>(v)) + shift);
+    add_point(out, pose.from_body(mesh.vertex(static_cast<int>(v))));
   for (std::size_t f = 0; f < mesh.facet_count(); f++) {
     const auto &vertex = mesh.facet(static_cast<int>(f)).vertex;
     add_triangle(out, first + vertex[0], first + vertex[1], first + vertex[2], tag);

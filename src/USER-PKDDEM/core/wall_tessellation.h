@@ -46,8 +46,8 @@ void tessellate_geometry(const WallGeometry &g, double azimuth, const Vec3 &box_
 void tessellate_wall(const WallSpec &wall, double t, const Vec3 &box_lo, const Vec3 &box_hi,
                      int tag, Tessellation &out, int segments = kTessellationSegments);
 
-// A mesh's facets, each vertex moved by `shift`.
-void tessellate_mesh(const MeshSurface &mesh, const Vec3 &shift, int tag, Tessellation &out);
+// A mesh's facets, each vertex where `pose` puts it (wall_pose_at).
+void tessellate_mesh(const MeshSurface &mesh, const WallPose &pose, int tag, Tessellation &out);
 
 // `pattern` with each '*' replaced by the step (as LAMMPS's dump names files).
 std::string vtk_file_name(const std::string &pattern, long long step);
