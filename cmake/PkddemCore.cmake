@@ -11,7 +11,11 @@ function(pkddem_add_core target src)
     ${core}/contact_history_store.cpp
     ${core}/multipole.cpp
     ${core}/local_expansion.cpp
-    ${core}/gravity_tree.cpp
+    ${core}/gravity_kernels.cpp
+    ${core}/gravity_tree_build.cpp
+    ${core}/gravity_walk.cpp
+    ${core}/gravity_essential_tree.cpp
+    ${core}/gravity_reference.cpp
     ${core}/gravity_ewald.cpp
     ${core}/hard_sphere.cpp
     ${core}/hsdem_candidates.cpp
@@ -38,7 +42,9 @@ function(pkddem_add_core target src)
     # about 10% faster on the CPUs measured (docs/bench_ssdem.md).
     set(gather_options -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
   endif()
-  set_source_files_properties(${core}/gravity_tree.cpp ${core}/gravity_ewald.cpp ${core}/local_expansion.cpp
+  set_source_files_properties(${core}/gravity_kernels.cpp ${core}/gravity_tree_build.cpp
+    ${core}/gravity_walk.cpp ${core}/gravity_essential_tree.cpp ${core}/gravity_reference.cpp
+    ${core}/gravity_ewald.cpp ${core}/local_expansion.cpp
     PROPERTIES COMPILE_OPTIONS "${vector_options}")
   set_source_files_properties(${core}/ssdem_batch.cpp PROPERTIES COMPILE_OPTIONS "${batch_options}")
   # The batched contact law once more for each wider x86 instruction set; the dispatcher picks

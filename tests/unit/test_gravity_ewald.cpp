@@ -1,4 +1,6 @@
 #include "core/gravity_ewald.h"
+#include "core/gravity_reference.h"
+#include "core/gravity_tree.h"
 
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+#include "core/gravity_reference.h"
 #include "core/gravity_tree.h"
 
 #include <gtest/gtest.h>

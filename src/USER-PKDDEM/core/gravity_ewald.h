@@ -19,7 +19,7 @@
 #ifndef PKDDEM_CORE_GRAVITY_EWALD_H
 #define PKDDEM_CORE_GRAVITY_EWALD_H
 
-#include "gravity_tree.h"
+#include "gravity_types.h"
 
 #include <vector>
 
@@ -48,12 +48,6 @@ class EwaldCorrection {
   std::vector<Image> images_;
   std::vector<Wave> waves_;
 };
-
-// Independent O(N^2) reference: plain Ewald sums of point masses (real-space images of
-// erfc(alpha r)/r and reciprocal structure factors, with the background and each particle's
-// own images), Newtonian, for options.box_*. Adds into acc and pot (per unit mass).
-void gravity_ewald_direct(const GravityOptions &options, int n, const double *x, const double *m,
-                          double *acc, double *pot);
 
 }    // namespace pkddem
 

@@ -24,13 +24,7 @@
 // The expansion adds at most ~2 (theta / 3)^4 of a far cell's force (far less in practice),
 // falling with theta like the multipoles' error. Not with Plummer softening (its accepted cells
 // keep a softened monopole).
-// Precision: at theta > 0 particle-particle and cell-particle terms are evaluated in single
-// precision (as pkdgrav3 does), in scaled units as offsets from the group's centre, with
-// double sums: ~1e-7 relative per term (2e-7 group size / separation for a particle pair), far
-// below the multipole truncation error (the tables' errors did not change). theta = 0 (exact
-// summation) evaluates its particle terms in double (1/sqrt from a float seed and a Newton
-// step, relative error ~1e-14).
-//
+// Precision: see gravity_kernels.h (single-precision terms at theta > 0, double sums).
 // Softening: per pair eps_ij = (eps_i + eps_j) / 2, pkdgrav's choice (its "twoh = h_i + h_j").
 //   spline:  Hernquist & Katz 1989 / Monaghan kernel, exactly Newtonian for r >= 2 eps_ij.
 //            A cell is accepted only when every pair it stands for is beyond 2 eps_ij, so cells
@@ -44,87 +38,23 @@
 // covers the source tree shifted to the box and its 26 neighbours (a target's own images are
 // ordinary sources there), and gravity_ewald.h adds the rest of the periodic sum from the
 // whole box's moments, with the neutralising uniform background.
+//
+// The parts, one concern a file: gravity_kernels (the softened pair and multipole kernels),
+// gravity_tree_build (the tree and its moments), gravity_walk (evaluate: the descent and the
+// groups' walks), gravity_opening.h (the opening criterion the walk and the export share),
+// gravity_essential_tree (export for other ranks, their import, the wire format),
+// gravity_reference (direct sums the tests and benches compare with).
 #ifndef PKDDEM_CORE_GRAVITY_TREE_H
 #define PKDDEM_CORE_GRAVITY_TREE_H
 
+#include "gravity_essential_tree.h"
+#include "gravity_node.h"
+#include "gravity_types.h"
 #include "vec3.h"
 
-#include <string>
 #include <vector>
 
 namespace pkddem {
-
-enum class GravitySoftening { none, plummer, spline };    // spline: exactly Newtonian beyond 2 eps
-
-struct GravityOptions {
-  double G = 1.0;
-  double theta = 0.5;    // opening angle; 0 = exact direct summation (every cell opened)
-  int order = 4;         // multipole order 0..4 (4 = hexadecapole)
-  GravitySoftening softening = GravitySoftening::none;
-  double eps = 0.0;      // global softening length (ignored when per-particle eps given)
-  int bucket = 16;       // max particles per leaf
-  bool periodic = false;    // Ewald, all three dimensions
-  // Periodic: the tree walks the images within this many boxes per axis ((2R+1)^3 of them) and
-  // the Ewald correction adds the rest. Its error falls as (box radius / distance to the first
-  // image left out)^5: R = 2 is about 10 times more accurate than R = 1, for a longer walk.
-  int ewald_replicas = 1;
-  Vec3 box_lo{}, box_len{};    // periodic box
-};
-
-struct GravityStats {
-  double pp = 0, pc = 0;    // particle-particle and particle-cell interactions summed over targets
-  double far = 0;           // those of pc made through the groups' local expansions
-  double build_seconds = 0, walk_seconds = 0;
-};
-
-// Trivially copyable records, sent between MPI ranks as raw doubles (39, 43 and 5 doubles).
-// moments: the raw moments about `center` in multipole.h's layout (mass, dipole, quadrupole,
-// octupole, hexadecapole; 35 doubles). For exported cells center is the cell's centre of mass
-// (dipole zero) and radius its B_max; for total_moments, center is the caller's and radius the
-// largest distance of a particle from it.
-struct GravityCellRecord {
-  double center[3];
-  double radius;
-  double moments[35];
-};
-// One node of an exported (locally essential) tree: what the receiver's walk needs for the
-// same opening test as the local tree (centre of mass, B_max, largest softening, particle
-// count) and the links within the export. Indices are stored as doubles (exact below 2^53).
-struct GravityNodeRecord {
-  GravityCellRecord cell;    // centre of mass (image shift included), B_max, moments
-  double eps_max;            // largest softening of its particles
-  double count;              // particles it stands for
-  double child;              // index in nodes of its first child (the second is child + 1), or -1
-  double first;              // its `count` particles start here in particles, or -1
-};
-struct GravityParticleRecord {
-  double x[3];
-  double m;
-  double eps;
-};
-// A pruned copy of a tree (a forest: one root per image shift), walkable by the receiver.
-// A node every point of the target box accepts is childless and has no particles (the
-// receiver's groups lie inside that box, so they accept it too); a node that must be opened
-// somewhere in the box has its two children; a leaf that must be opened, and any node of at
-// most a few particles (which the walk puts on the p-list whether accepted or opened), has
-// its particles instead. Children always come after their parent.
-struct GravityExport {
-  std::vector<int> roots;
-  std::vector<GravityNodeRecord> nodes;
-  std::vector<GravityParticleRecord> particles;
-  void clear()
-  {
-    roots.clear();
-    nodes.clear();
-    particles.clear();
-  }
-};
-
-// What to do when the locally essential trees one rank sends to the others hold more than
-// `limit` doubles (MPI counts are ints, so INT_MAX), or "" when they fit. `values` is the
-// count so far, after the piece for rank `to_rank` of `nodes` cells and `particles` particles.
-std::string gravity_export_size_problem(std::size_t values, int to_rank, std::size_t nodes,
-                                        std::size_t particles, std::size_t limit);
 
 class GravityTree {
  public:
@@ -168,36 +98,28 @@ class GravityTree {
   int size() const { return n_; }
   int cell_count() const { return static_cast<int>(nodes_.size()); }
   const GravityOptions &options() const { return opt_; }
-
  private:
-  struct Node {
-    double lo[3], hi[3];    // squeezed bounds
-    double cm[3];
-    double bmax;
-    double r_open2;         // r_open^2 (infinite at theta = 0)
-    double eps_max;         // largest softening of its particles
-    int first, count;       // its particles, contiguous in tree order
-    int left, right;        // children; -1 for a leaf
-  };
   struct Lists;
-  struct Imported;
   struct Check;
   struct Descent;
   struct WalkTarget;
   struct Judged;
 
+  static double clock_seconds();
   void finish_node(int index);
-  bool accepts(const Node &cell, const Vec3 &shift, const double *lo, const double *hi,
+  bool accepts(const GravityNode &cell, const Vec3 &shift, const double *lo, const double *hi,
                double target_eps_max, bool &as_particles) const;
-  WalkTarget walk_target(const Node &nd, const Descent &d) const;
+  void import_forest(const std::vector<const GravityExport *> &imported,
+                     GravityImportedForest &in) const;
+  WalkTarget walk_target(const GravityNode &nd, const Descent &d) const;
   Judged judge_entry(const Check &e, const WalkTarget &target, const Descent &d) const;
   void descend(int index, const double *parent_local, const double *parent_centre,
                const std::vector<Check> &list, size_t depth, Descent &d) const;
   void sift(const WalkTarget &target, const std::vector<Check> &list, std::vector<Check> &kept,
             Descent &d) const;
   void walk(const WalkTarget &target, const std::vector<Check> &list, Descent &d) const;
-  void evaluate_group(const Node &nd, const WalkTarget &target, const std::vector<Check> &list,
-                      double *local, Descent &d) const;
+  void evaluate_group(const GravityNode &nd, const WalkTarget &target,
+                      const std::vector<Check> &list, double *local, Descent &d) const;
   void export_shifted(const Vec3 &lo, const Vec3 &hi, double target_eps_max, const Vec3 &shift,
                       GravityExport &out) const;
   int shift_count() const
@@ -213,7 +135,7 @@ class GravityTree {
   double eps_max_ = 0.0;
   std::vector<int> perm_;                        // tree position -> caller's index
   std::vector<double> x_, y_, z_, m_, eps_;      // particles in tree order
-  std::vector<Node> nodes_;
+  std::vector<GravityNode> nodes_;
   std::vector<double> moments_;                  // 35 per node, raw, about its cm
   std::vector<double> field_;                    // 35 per node, multipole_field
   std::vector<int> groups_;                      // cells whose particles share one walk
@@ -221,10 +143,6 @@ class GravityTree {
   std::vector<double> local_moments_;            // kLocalTerms per node (local_expansion.h)
   double float_sl_ = 1.0, float_sm_ = 1.0;       // those units: powers of two ~ 1/size, 1/mass
 };
-
-// Exact O(N^2) reference with the same softening (non-periodic).
-void gravity_direct_sum(const GravityOptions &options, int n, const double *x, const double *m,
-                        const double *eps, double *acc, double *pot);
 
 }    // namespace pkddem
 

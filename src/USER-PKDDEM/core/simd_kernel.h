@@ -1,12 +1,19 @@
-// pkddem: attributes of the vectorised gravity kernels (gravity_tree.cpp, local_expansion.cpp).
+// pkddem: how the vectorised gravity kernels (gravity_kernels.cpp, local_expansion.cpp) are
+// built for several instruction sets: GCC's function multiversioning. Each kernel is compiled
+// for the baseline (SSE2), x86-64-v3 (AVX2 + FMA) and x86-64-v4 (AVX-512), and the loader's
+// resolver (an ifunc) binds the widest this CPU runs, once, when the library is loaded.
+// PKDDEM_KERNEL clones one body for the three; a kernel with a body of its own for one of them
+// writes each version under PKDDEM_KERNEL_VERSION, a "default" one included. (The batched
+// contact law is built another way, whole files per instruction set: ssdem_batch.h.)
 #ifndef PKDDEM_CORE_SIMD_KERNEL_H
 #define PKDDEM_CORE_SIMD_KERNEL_H
 
-// Compiled three times by GCC on x86-64 Linux: for the baseline (SSE2) and for x86-64-v3
-// (AVX2 + FMA) and x86-64-v4 (AVX-512), the one picked at load time.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define PKDDEM_MULTIVERSION 1
 #define PKDDEM_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define PKDDEM_KERNEL_VERSION(isa) __attribute__((target(isa)))
 #else
+#define PKDDEM_MULTIVERSION 0
 #define PKDDEM_KERNEL
 #endif
 #define PKDDEM_INLINE inline __attribute__((always_inline))
