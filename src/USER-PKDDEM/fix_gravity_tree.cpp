@@ -1,5 +1,7 @@
 /* pkddem: fix gravity/tree. The tree, multipoles, walk and Ewald sums live in
-   core/gravity_tree.h; this file maps LAMMPS atoms, ranks and commands onto them. */
+   core/gravity_tree.h, the locally essential trees and their wire format in
+   core/gravity_essential_tree.h; this file maps LAMMPS atoms, ranks and commands onto them and
+   moves the core's buffers between ranks. */
 
 #include "fix_gravity_tree.h"
 
@@ -32,23 +34,15 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using pkddem::GravityCellRecord;
 using pkddem::GravityExport;
-using pkddem::GravityNodeRecord;
-using pkddem::GravityParticleRecord;
 using pkddem::GravitySoftening;
 using pkddem::Vec3;
 
 namespace {
 
-constexpr int NODE_DOUBLES = sizeof(GravityNodeRecord) / sizeof(double);
-constexpr int PARTICLE_DOUBLES = sizeof(GravityParticleRecord) / sizeof(double);
-static_assert(sizeof(GravityNodeRecord) % sizeof(double) == 0, "nodes travel as doubles");
-static_assert(sizeof(GravityParticleRecord) % sizeof(double) == 0, "particles travel as doubles");
-
 double seconds_since(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-
 
 // the keywords of fix gravity/tree, as docs/fix_gravity_tree.md lists them
 const std::array<std::string, 8> KEYWORDS = {"G",         "theta",  "order",    "softening",
@@ -233,8 +227,9 @@ void FixGravityTree::gather()
   }
 }
 
-// Locally essential trees (Salmon & Warren): every rank learns the bounding box of every other
-// rank's group atoms and sends it the part of its own tree that box needs.
+// Locally essential trees (Salmon & Warren): every rank learns the target box of every other
+// rank's group atoms and sends it the part of its own tree that box needs, in the core's wire
+// format (core/gravity_essential_tree.h).
 void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
                                               std::vector<GravityExport> &received)
 {
@@ -242,20 +237,12 @@ void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
   received.clear();
   if (nprocs == 1) return;
 
-  // lo, hi, whether it has atoms, and its largest softening (cells the targets' softening
-  // reaches must be opened)
-  constexpr int BOX = 8;
-  double box[BOX] = {0, 0, 0, 0, 0, 0, 0, options.eps};
-  for (double eps : eps_local) box[7] = std::max(box[7], eps);
-  if (!members.empty()) {
-    box[6] = 1.0;
-    for (int d = 0; d < 3; d++) box[d] = box[d + 3] = x_local[d];
-    for (std::size_t k = 0; k < members.size(); k++)
-      for (int d = 0; d < 3; d++) {
-        box[d] = std::min(box[d], x_local[3 * k + d]);
-        box[d + 3] = std::max(box[d + 3], x_local[3 * k + d]);
-      }
-  }
+  constexpr int BOX = pkddem::kGravityTargetBoxDoubles;
+  double box[BOX];
+  pkddem::gravity_target_box_pack(
+      pkddem::gravity_target_box(static_cast<int>(members.size()), x_local.data(),
+                                 eps_from_radius ? eps_local.data() : nullptr, options.eps),
+      box);
   std::vector<double> boxes(BOX * nprocs);
   MPI_Allgather(box, BOX, MPI_DOUBLE, boxes.data(), BOX, MPI_DOUBLE, world);
 
@@ -264,19 +251,11 @@ void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
   GravityExport piece;
   for (int p = 0; p < nprocs; p++) {
     send_offsets[p] = static_cast<int>(send.size());
-    const double *target = &boxes[BOX * p];
-    if (p == comm->me || target[6] == 0.0 || members.empty()) continue;
+    const pkddem::GravityTargetBox target = pkddem::gravity_target_box_unpack(&boxes[BOX * p]);
+    if (p == comm->me || !target.has_targets || members.empty()) continue;
     piece.clear();
-    tree.export_for(Vec3::load(target), Vec3::load(target + 3), piece, target[7]);
-    // roots, nodes, particles: counts, then the root indices and the records as doubles
-    send.push_back(static_cast<double>(piece.roots.size()));
-    send.push_back(static_cast<double>(piece.nodes.size()));
-    send.push_back(static_cast<double>(piece.particles.size()));
-    send.insert(send.end(), piece.roots.begin(), piece.roots.end());
-    const auto *nodes = reinterpret_cast<const double *>(piece.nodes.data());
-    send.insert(send.end(), nodes, nodes + NODE_DOUBLES * piece.nodes.size());
-    const auto *particles = reinterpret_cast<const double *>(piece.particles.data());
-    send.insert(send.end(), particles, particles + PARTICLE_DOUBLES * piece.particles.size());
+    tree.export_for(target.lo, target.hi, piece, target.eps_max);
+    pkddem::gravity_export_pack(piece, send);
     const std::string too_large = pkddem::gravity_export_size_problem(
         send.size(), p, piece.nodes.size(), piece.particles.size(),
         static_cast<std::size_t>(std::numeric_limits<int>::max()));
@@ -293,22 +272,10 @@ void FixGravityTree::exchange_essential_trees(const pkddem::GravityTree &tree,
 
   for (int p = 0; p < nprocs; p++) {
     if (recv_counts[p] == 0) continue;
-    const double *in = &recv[recv_offsets[p]];
-    const auto nroots = static_cast<std::size_t>(in[0]);
-    const auto nnodes = static_cast<std::size_t>(in[1]);
-    const auto nparticles = static_cast<std::size_t>(in[2]);
-    if (3 + nroots + NODE_DOUBLES * nnodes + PARTICLE_DOUBLES * nparticles !=
-        static_cast<std::size_t>(recv_counts[p]))
+    if (!pkddem::gravity_export_unpack(&recv[recv_offsets[p]],
+                                       static_cast<std::size_t>(recv_counts[p]),
+                                       received.emplace_back()))
       error->one(FLERR, "Fix gravity/tree: malformed locally essential tree from rank {}", p);
-    in += 3;
-    GravityExport &from = received.emplace_back();
-    from.roots.assign(in, in + nroots);
-    in += nroots;
-    from.nodes.resize(nnodes);
-    from.particles.resize(nparticles);
-    std::memcpy(from.nodes.data(), in, sizeof(GravityNodeRecord) * nnodes);
-    in += NODE_DOUBLES * nnodes;
-    std::memcpy(from.particles.data(), in, sizeof(GravityParticleRecord) * nparticles);
   }
 }
 
