@@ -11,6 +11,7 @@ add_executable(pkddem_unit_tests
   unit/test_local_expansion.cpp
   unit/test_gravity_tree.cpp
   unit/test_gravity_ewald.cpp
+  unit/test_gravity_essential_tree.cpp
   unit/test_hard_sphere.cpp
   unit/test_hsdem_candidates.cpp
   unit/test_hsdem_drift.cpp
