@@ -564,6 +564,24 @@ TEST(GravityTree, SplineSofteningKernel)
   }
 }
 
+// A cell is accepted only when every pair it stands for is beyond 2 eps_ij (gravity_opening.h):
+// then its Newtonian multipoles are exact for the spline. A Plummer sphere softened at a tenth
+// of its scale radius, where many accepted-looking cells lie within the softening of the
+// targets: the tree's forces stay within the multipole error of the direct sum's.
+TEST(GravityTree, CellsWithinTheSofteningAreOpened)
+{
+  Set s = plummer(2000, 21);
+  for (int i = 0; i < s.size(); i++) s.eps[i] = 0.05 + 0.1 * (i % 3) / 2.0;
+  GravityOptions opt;
+  opt.theta = 0.8;
+  opt.softening = GravitySoftening::spline;
+  const Field ref = direct_field(opt, s);
+  const Field f = tree_field(opt, s);
+  // measured: rms 2.1e-4, max 1.5e-3; without the softening's guard 5.3e-4 and 7.5e-3
+  EXPECT_LT(rms_error(f, ref), 3.5e-4);
+  EXPECT_LT(max_error(f, ref), 3.5e-3);
+}
+
 // Softening with eps = 0 (allowed: `eps 0`, or `eps radius` with zero radii) is Newtonian:
 // every kernel, at theta 0 and above, gives the unsoftened forces and no NaN from the r = 0
 // self pair.
