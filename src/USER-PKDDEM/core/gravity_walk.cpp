@@ -39,9 +39,9 @@ struct GravityTree::WalkTarget {
 // A checklist entry: a cell of the local tree under one of its image shifts, or of the
 // imported forest (whose cells the sender shifted).
 struct GravityTree::Check {
-  int node;                 // in nodes_ or in the imported forest
-  std::uint16_t shift;      // image shift of a local cell (index in Descent::shifts)
-  GravityForest forest;
+  int node;                  // in nodes_ or in the imported forest
+  unsigned shift : 24;       // image shift of a local cell (index in Descent::shifts; R < 128)
+  GravityForest forest : 8;
 };
 
 struct GravityTree::Lists {
@@ -60,7 +60,6 @@ struct GravityTree::Lists {
       cells.add(cx, cy, cz, field);
   }
 };
-
 
 // The state of one evaluate: the imported forest, the lists, the targets, the checklists of
 // the descent (one per depth; a deque, so deeper levels do not move shallower ones) and the
@@ -309,8 +308,8 @@ void GravityTree::evaluate(const std::vector<const GravityExport *> &imported,
     // the root's checklist: this tree under every image shift, and the imported roots
     std::vector<Check> roots;
     for (int s = 0; s < shift_count(); s++)
-      roots.push_back({0, static_cast<std::uint16_t>(s), GravityForest::local});
-    for (int r : in.roots) roots.push_back({r, 0, GravityForest::imported});
+      roots.push_back({0, static_cast<unsigned>(s), GravityForest::local});
+    for (int r : in.roots) roots.push_back({r, 0u, GravityForest::imported});
     descend(0, nullptr, nullptr, roots, 0, d);
   }
 
