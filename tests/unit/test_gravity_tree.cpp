@@ -1,3 +1,4 @@
+#include "core/gravity_reference.h"
 #include "core/gravity_tree.h"
 
 #include <gtest/gtest.h>
@@ -561,6 +562,24 @@ TEST(GravityTree, SplineSofteningKernel)
     EXPECT_NEAR(pot, pot0, 1e-6 * std::fabs(pot0)) << r;
     EXPECT_NEAR(acc, acc0, 1e-6 * std::max(std::fabs(acc0), 1.0)) << r;    // (0 at r = 0)
   }
+}
+
+// A cell is accepted only when every pair it stands for is beyond 2 eps_ij (gravity_opening.h):
+// then its Newtonian multipoles are exact for the spline. A Plummer sphere softened at a tenth
+// of its scale radius, where many accepted-looking cells lie within the softening of the
+// targets: the tree's forces stay within the multipole error of the direct sum's.
+TEST(GravityTree, CellsWithinTheSofteningAreOpened)
+{
+  Set s = plummer(2000, 21);
+  for (int i = 0; i < s.size(); i++) s.eps[i] = 0.05 + 0.1 * (i % 3) / 2.0;
+  GravityOptions opt;
+  opt.theta = 0.8;
+  opt.softening = GravitySoftening::spline;
+  const Field ref = direct_field(opt, s);
+  const Field f = tree_field(opt, s);
+  // measured: rms 2.1e-4, max 1.5e-3; without the softening's guard 5.3e-4 and 7.5e-3
+  EXPECT_LT(rms_error(f, ref), 3.5e-4);
+  EXPECT_LT(max_error(f, ref), 3.5e-3);
 }
 
 // Softening with eps = 0 (allowed: `eps 0`, or `eps radius` with zero radii) is Newtonian:
