@@ -57,7 +57,7 @@ const std::array<std::string, 8> KEYWORDS = {"G",         "theta",  "order",    
 ------------------------------------------------------------------------- */
 
 FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), eps_from_radius(false), potential_energy(nullptr), energy_local(0.0),
+    FixPerAtomState(lmp, narg, arg), eps_from_radius(false), potential_energy(nullptr), energy_local(0.0),
     energy(0.0), energy_summed(false), stats_summed(false)
 {
   pkddem_cite(lmp, cite_pkddem_pkdgrav);
@@ -149,13 +149,11 @@ FixGravityTree::FixGravityTree(LAMMPS *lmp, int narg, char **arg) :
   std::fill(seconds_local, seconds_local + 3, 0.0);
   std::fill(seconds, seconds + 3, 0.0);
 
-  grow_arrays(atom->nmax);
-  atom->add_callback(pkdcompat::ATOM_GROW);
+  attach_per_atom(RestartRecords::No);
 }
 
 FixGravityTree::~FixGravityTree()
 {
-  atom->delete_callback(id, pkdcompat::ATOM_GROW);
   memory->destroy(potential_energy);
 }
 

@@ -6,6 +6,7 @@
 #define LMP_FIX_GRAVITY_TREE_H
 
 #include "engine/engine_compat.h"
+#include "engine/fix_per_atom_state.h"
 #include "fix.h"
 
 #include "core/gravity_tree.h"
@@ -14,7 +15,7 @@
 
 namespace LAMMPS_NS {
 
-class FixGravityTree : public Fix {
+class FixGravityTree : public FixPerAtomState {
  public:
   FixGravityTree(class LAMMPS *, int, char **);
   ~FixGravityTree() override;

@@ -71,7 +71,7 @@ const std::array<std::string, 8> KEYWORDS = {"en",      "et",       "outcome", "
 ------------------------------------------------------------------------- */
 
 FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), x_at_neighboring(nullptr), rmax_all(0.0), cutoff_raised(false),
+    FixPerAtomState(lmp, narg, arg), x_at_neighboring(nullptr), rmax_all(0.0), cutoff_raised(false),
     reach_warned(false), dead(nullptr), any_dead(false), event_log(nullptr)
 {
   pkddem_cite(lmp, cite_pkddem_planetesimals);
@@ -180,14 +180,11 @@ FixHsdem::FixHsdem(LAMMPS *lmp, int narg, char **arg) :
   create_attribute = 1;
   pkdcompat::set_maxexchange(this, comm, 3);
 
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  atom->add_callback(pkdcompat::ATOM_GROW);
+  attach_per_atom(RestartRecords::No);
 }
 
 FixHsdem::~FixHsdem()
 {
-  atom->delete_callback(id, pkdcompat::ATOM_GROW);
   memory->destroy(x_at_neighboring);
   memory->destroy(dead);
   MPI_Op_free(&earliest_op);

@@ -7,6 +7,7 @@
 #define LMP_FIX_HSDEM_H
 
 #include "engine/engine_compat.h"
+#include "engine/fix_per_atom_state.h"
 #include "fix.h"
 
 #include "core/hsdem_drift.h"
@@ -19,7 +20,7 @@
 
 namespace LAMMPS_NS {
 
-class FixHsdem : public Fix {
+class FixHsdem : public FixPerAtomState {
  public:
   FixHsdem(class LAMMPS *, int, char **);
   ~FixHsdem() override;

@@ -60,7 +60,7 @@ static std::vector<std::string> stl_keywords()
 ------------------------------------------------------------------------- */
 
 FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), hard(false), history_size(0), history(nullptr), pair(nullptr),
+    FixPerAtomState(lmp, narg, arg), hard(false), history_size(0), history(nullptr), pair(nullptr),
     totals_summed(false)
 {
   pkddem_cite(lmp, cite_pkddem_ssdem);
@@ -114,32 +114,20 @@ FixWallPkd::FixWallPkd(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 1;
   extarray = 1;
-  restart_peratom = 1;
   create_attribute = 1;
   if (vtk_every > 0) nevery = vtk_every;
   history_size = mesh ? pkddem::kMeshSlotsPerAtom * pkddem::kMeshSlotDoubles
                       : static_cast<int>(walls.size()) * SsdemHistory::size;
   pkdcompat::set_maxexchange(this, comm, history_size);
-#if PKDDEM_LIGGGHTS
-  // LIGGGHTS resets every atom of a just-created fix with set_arrays at the next run's setup,
-  // after that setup's forces, and so would erase the histories read from a restart file: its
-  // atoms are initialised here instead (as fix PKDDEM/SSDEM/STATE's)
-  just_created = 0;
-#endif
   rows_local.assign(static_cast<std::size_t>(output_rows) * kOutputColumns, 0.0);
   rows = rows_local;
   std::fill(totals, totals + kOutputColumns, 0.0);
 
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  atom->add_callback(pkdcompat::ATOM_GROW);
-  atom->add_callback(pkdcompat::ATOM_RESTART);
+  attach_per_atom(RestartRecords::Yes);
 }
 
 FixWallPkd::~FixWallPkd()
 {
-  atom->delete_callback(id, pkdcompat::ATOM_GROW);
-  atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   memory->destroy(history);
   memory->destroy(atom_out);
 }
@@ -619,14 +607,11 @@ int FixWallPkd::pack_restart(int i, double *buf)
 
 void FixWallPkd::unpack_restart(int nlocal, int nth)
 {
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int length = static_cast<int>(extra[nlocal][m]);
-  const double *record = &extra[nlocal][m + 1];
+  int count = 0;
+  const double *record = restart_record(nlocal, nth, count);
   // (records written before the mark have the same layout, without it)
-  const bool marked = length >= 2 && record[0] == PairSSDEM::RESTART_MARK;
-  const int stored = marked ? length - 2 : length - 1;
+  const bool marked = count >= 1 && record[0] == PairSSDEM::RESTART_MARK;
+  const int stored = marked ? count - 1 : count;
   if (stored == history_size) {
     const double *values = marked ? record + 1 : record;
     std::copy(values, values + history_size, history[nlocal]);

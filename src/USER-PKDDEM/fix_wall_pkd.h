@@ -5,6 +5,7 @@
 #define LMP_FIX_WALL_PKD_H
 
 #include "engine/engine_compat.h"
+#include "engine/fix_per_atom_state.h"
 #include "fix.h"
 
 #include "core/mesh_surface.h"
@@ -19,7 +20,7 @@ namespace LAMMPS_NS {
 
 class PairSSDEM;
 
-class FixWallPkd : public Fix {
+class FixWallPkd : public FixPerAtomState {
  public:
   FixWallPkd(class LAMMPS *, int, char **);
   ~FixWallPkd() override;
