@@ -52,7 +52,8 @@ template <bool D, bool F, bool R, bool T> double ns_per_contact(const SsdemParam
   for (int rep = 0; rep < reps; rep++) {
     for (std::size_t k = 0; k < c.p.size(); k++) {
       SsdemContact out;
-      if (ssdem_contact<D, F, R, T>(prm, c.p[k], c.n[k], c.history[k], 5e-6, true, out))
+      if (ssdem_contact<SsdemLaw<D | F << 1 | R << 2 | T << 3>>(prm, c.p[k], c.n[k], c.history[k],
+                                                             5e-6, true, out))
         checksum += out.force.x + out.torque_p.y;
     }
   }

@@ -306,14 +306,10 @@ void FixWallPkd::init()
         stiffest_wall[t] = w;
         stiffest_material[t] = m;
       }
-      terms.damping |= (m.en < 1.0 || m.et < 1.0);
-      terms.friction |= (m.mus > 0.0);
-      terms.rolling |= (m.mur > 0.0);
-      terms.twisting |= (m.mut > 0.0);
-      terms.limit_damping |= m.limit_damping && m.en < 1.0;
+      terms.include(m);
     }
   }
-  if (terms.damping || terms.rolling || terms.twisting) pair->request_prediction();
+  if (terms.rates()) pair->request_prediction();
 
   if (mesh) {
     // the search grid's cells are at least the largest sphere's radius (in the mesh's own

@@ -101,13 +101,12 @@ static const std::vector<std::string> &style_keywords()
   return keywords;
 }
 
-// pair_coeff ssdem's keywords: a material from a file, then the material's own values, and
-// the limit_damping flag
+// pair_coeff ssdem's keywords: a material from a file, then the material's own values and
+// flags (limit_damping)
 static std::vector<std::string> coeff_keywords()
 {
   std::vector<std::string> keywords = {"material"};
-  for (const std::string &k : pkddem::ssdem_material_keywords()) keywords.push_back(k);
-  keywords.emplace_back("limit_damping");
+  for (const pkddem::SsdemKeyword &k : pkddem::ssdem_keywords()) keywords.emplace_back(k.name);
   return keywords;
 }
 
@@ -209,8 +208,8 @@ void PairSSDEM::coeff(int narg, char **arg)
       if (!problem.empty()) error->all(FLERR, "Pair_coeff ssdem: {}", problem);
       if (first_keyword.empty()) first_keyword = key;
       iarg += 2;
-    } else if (key == "limit_damping") {    // a flag, as in pair granular
-      spec.set_limit_damping();
+    } else if (spec.is_flag(key)) {    // (limit_damping: a flag, as in pair granular)
+      spec.set_flag(key);
       if (first_keyword.empty()) first_keyword = key;
       iarg += 1;
     } else {
@@ -278,11 +277,7 @@ void PairSSDEM::init_style()
       }
       const SsdemMaterial &m = material_of(i, j);
       params[i * ntypes1 + j] = params[j * ntypes1 + i] = SsdemParams(m);
-      terms.damping |= (m.en < 1.0 || m.et < 1.0);
-      terms.friction |= (m.mus > 0.0);
-      terms.rolling |= (m.mur > 0.0);
-      terms.twisting |= (m.mut > 0.0);
-      terms.limit_damping |= m.limit_damping && m.en < 1.0;
+      terms.include(m);
     }
   }
 
@@ -572,26 +567,19 @@ void PairSSDEM::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   update_rigid_masses();
-  // (the clamp, index() & 16, is the batch's choice: ssdem_batch_eval reads terms)
-  switch (terms.index() & 15) {
-#define PKDDEM_CASE(I) \
-  case I: eval<(I & 1) != 0, (I & 2) != 0, (I & 4) != 0, (I & 8) != 0>(eflag, vflag); break;
-    PKDDEM_CASE(0) PKDDEM_CASE(1) PKDDEM_CASE(2) PKDDEM_CASE(3)
-    PKDDEM_CASE(4) PKDDEM_CASE(5) PKDDEM_CASE(6) PKDDEM_CASE(7)
-    PKDDEM_CASE(8) PKDDEM_CASE(9) PKDDEM_CASE(10) PKDDEM_CASE(11)
-    PKDDEM_CASE(12) PKDDEM_CASE(13) PKDDEM_CASE(14) PKDDEM_CASE(15)
-#undef PKDDEM_CASE
-  }
+  // the adapter's loop depends only on whether the terms keep a history and read predicted
+  // velocities; the law's variant is the batch's choice (ssdem_batch_eval reads terms)
+  pkddem::ssdem_dispatch<4>(terms.history() | terms.rates() << 1, [&](auto choice) {
+    constexpr int kChoice = decltype(choice)::value;
+    eval<(kChoice & 1) != 0, (kChoice & 2) != 0>();
+  });
 }
 
 // The contact loop in two passes per block of pairs: the neighbor list is scanned for pairs
 // that overlap, which are listed in a batch (core/ssdem_batch.h); the batch's law runs on all
 // of them at once, vectorised (flush_batch), and its forces and torques are added to the atoms.
-template <bool Damping, bool Friction, bool Rolling, bool Twisting>
-void PairSSDEM::eval(int /*eflag*/, int /*vflag*/)
+template <bool kHistory, bool kRates> void PairSSDEM::eval()
 {
-  constexpr bool kHistory = Friction || Rolling || Twisting;
-  constexpr bool kRates = Damping || Rolling || Twisting;
   if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
 
   pkddem::SsdemNeighborList neighbors;
@@ -836,29 +824,58 @@ double PairSSDEM::single(int i, int j, int itype, int jtype, double rsq, double,
 /* ---------------------------------------------------------------------- */
 
 // The restart section's layout. Format 2 starts with RESTART_MARK (a value overlap/warn cannot
-// have), then the format, the settings, and per type pair the seven coefficients and the
-// limit_damping flag; format 1, without the mark (files written before limit_damping), starts
-// with overlap/warn and has the seven coefficients only.
+// have), then the format, the settings, and per type pair the seven values of the material
+// keywords (pkddem::ssdem_keywords(): kn kt en et mus mur mut) and its flag (limit_damping, an
+// int); format 1, without the mark (files written before limit_damping), starts with
+// overlap/warn and has the seven values only. A term with keywords of its own changes the
+// record: it needs a new format (and this reader keeps reading the old ones).
 static constexpr int RESTART_FORMAT = 2;
+static constexpr std::size_t RESTART_VALUES = 7, RESTART_FLAGS = 1;
 
-static void material_values(const SsdemMaterial &m, double *v)
+// The material keywords' values and flags, in the registry's order.
+static std::vector<double SsdemMaterial::*> restart_values()
 {
-  const double values[7] = {m.kn, m.kt, m.en, m.et, m.mus, m.mur, m.mut};
-  std::copy(values, values + 7, v);
+  std::vector<double SsdemMaterial::*> fields;
+  for (const pkddem::SsdemKeyword &k : pkddem::ssdem_keywords())
+    if (k.value) fields.push_back(k.value);
+  return fields;
+}
+
+static std::vector<bool SsdemMaterial::*> restart_flags()
+{
+  std::vector<bool SsdemMaterial::*> fields;
+  for (const pkddem::SsdemKeyword &k : pkddem::ssdem_keywords())
+    if (k.flag) fields.push_back(k.flag);
+  return fields;
+}
+
+// (a defect of the build, not of the input: found by the restart tests)
+template <class ErrorOf>
+static void check_restart_layout(const ErrorOf &error, std::size_t values, std::size_t flags)
+{
+  if (values != RESTART_VALUES || flags != RESTART_FLAGS)
+    error->all(FLERR, "Pair style ssdem: the material has {} values and {} flags, restart format "
+               "{} {} and {}: give the restart records a new format", values, flags,
+               RESTART_FORMAT, RESTART_VALUES, RESTART_FLAGS);
 }
 
 void PairSSDEM::write_restart(FILE *fp)
 {
+  const auto value_fields = restart_values();
+  const auto flag_fields = restart_flags();
+  check_restart_layout(error, value_fields.size(), flag_fields.size());
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      double values[7];
-      material_values(material_of(i, j), values);
-      const int limit_damping = material_of(i, j).limit_damping ? 1 : 0;
-      fwrite(values, sizeof(double), 7, fp);
-      fwrite(&limit_damping, sizeof(int), 1, fp);
+      const SsdemMaterial &m = material_of(i, j);
+      double values[RESTART_VALUES];
+      for (std::size_t k = 0; k < RESTART_VALUES; k++) values[k] = m.*value_fields[k];
+      int flags[RESTART_FLAGS];
+      for (std::size_t k = 0; k < RESTART_FLAGS; k++) flags[k] = m.*flag_fields[k] ? 1 : 0;
+      fwrite(values, sizeof(double), RESTART_VALUES, fp);
+      fwrite(flags, sizeof(int), RESTART_FLAGS, fp);
     }
   }
 }
@@ -867,30 +884,27 @@ void PairSSDEM::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
   allocate();
+  const auto value_fields = restart_values();
+  const auto flag_fields = restart_flags();
+  check_restart_layout(error, value_fields.size(), flag_fields.size());
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (setflag[i][j]) {
-        double values[7];
-        int limit_damping = 0;
+        double values[RESTART_VALUES];
+        int flags[RESTART_FLAGS] = {};    // (format 1 has none: off)
         if (me == 0) {
-          utils::sfread(FLERR, values, sizeof(double), 7, fp, nullptr, error);
+          utils::sfread(FLERR, values, sizeof(double), RESTART_VALUES, fp, nullptr, error);
           if (restart_format >= 2)
-            utils::sfread(FLERR, &limit_damping, sizeof(int), 1, fp, nullptr, error);
+            utils::sfread(FLERR, flags, sizeof(int), RESTART_FLAGS, fp, nullptr, error);
         }
-        MPI_Bcast(values, 7, MPI_DOUBLE, 0, world);
-        MPI_Bcast(&limit_damping, 1, MPI_INT, 0, world);
+        MPI_Bcast(values, RESTART_VALUES, MPI_DOUBLE, 0, world);
+        MPI_Bcast(flags, RESTART_FLAGS, MPI_INT, 0, world);
         SsdemMaterial &m = material_of(i, j);
-        m.kn = values[0];
-        m.kt = values[1];
-        m.en = values[2];
-        m.et = values[3];
-        m.mus = values[4];
-        m.mur = values[5];
-        m.mut = values[6];
-        m.limit_damping = limit_damping != 0;
+        for (std::size_t k = 0; k < RESTART_VALUES; k++) m.*value_fields[k] = values[k];
+        for (std::size_t k = 0; k < RESTART_FLAGS; k++) m.*flag_fields[k] = flags[k] != 0;
         material_of(j, i) = m;
       }
     }

@@ -66,7 +66,7 @@ class PairSSDEM : public Pair {
   bool terms_need_history() const { return terms.history(); }
   bool terms_need_prediction() const
   {
-    return terms.damping || terms.rolling || terms.twisting || prediction_requested;
+    return terms.rates() || prediction_requested;
   }
   // a fix whose own contacts need predicted velocities (fix wall/pkd with damping) asks for
   // them at each init, after this style's
@@ -94,7 +94,7 @@ class PairSSDEM : public Pair {
   static constexpr double RESTART_MARK = -2026.1220;
 
  protected:
-  template <bool Damping, bool Friction, bool Rolling, bool Twisting> void eval(int, int);
+  template <bool History, bool Rates> void eval();
   template <bool History> void flush_batch(const pkddem::SsdemSphereArrays &, bool advance);
   // what the scan of the neighbor list hands each block of pairs to
   struct BatchSink {

@@ -4,7 +4,6 @@
 // on every CPU.
 #include "ssdem_batch.h"
 
-#include <array>
 #include <type_traits>
 #include <utility>
 
@@ -36,34 +35,19 @@ namespace {
 static_assert(sizeof(SsdemHistory) == SsdemHistory::size * sizeof(double) &&
                   std::is_standard_layout_v<SsdemHistory>,
               "SsdemHistory must be its doubles, in order");
-constexpr int kParamsSize = 10;
-static_assert(sizeof(SsdemParams) == kParamsSize * sizeof(double) &&
-                  std::is_standard_layout_v<SsdemParams>,
-              "SsdemParams must be its doubles, in order");
-
-PKDDEM_HOT_INLINE SsdemParams params_at(const double *table, int index)
-{
-  const int o = kParamsSize * index;
-  SsdemParams c;
-  c.kn = table[o];
-  c.kt = table[o + 1];
-  c.cn_factor = table[o + 2];
-  c.ct_factor = table[o + 3];
-  c.tau_factor = table[o + 4];
-  c.kt_inv = table[o + 5];
-  c.mus = table[o + 6];
-  c.mur = table[o + 7];
-  c.mut = table[o + 8];
-  c.fn_min = table[o + 9];
-  return c;
-}
+static_assert(sizeof(SsdemParams) == SsdemParams::kSize * sizeof(double) &&
+                  std::is_trivially_copyable_v<SsdemParams>,
+              "SsdemParams must be its terms' doubles, in order");
 
 // Where a lane's parameters come from: the table (a lane's type pair), or one set for the
 // whole batch (a batch of one type pair: most scenes), which then costs no loads per lane.
 struct TableParams {
   const double *table;
   const int *index;
-  PKDDEM_HOT_INLINE SsdemParams operator()(int k) const { return params_at(table, index[k]); }
+  PKDDEM_HOT_INLINE SsdemParams operator()(int k) const
+  {
+    return SsdemLawTerms::load<SsdemParams>(table, SsdemParams::kSize * index[k]);
+  }
 };
 
 struct UniformParams {
@@ -71,12 +55,13 @@ struct UniformParams {
   PKDDEM_HOT_INLINE const SsdemParams &operator()(int) const { return c; }
 };
 
-template <bool D, bool F, bool R, bool T, bool L, bool Update, class Params>
+template <class Law, bool Update, class Params>
 void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params params_of,
                 const SsdemHistory *history, double dt)
 {
-  constexpr bool kRates = D || R || T;
-  constexpr bool kHistory = F || R || T;
+  constexpr SsdemNeeds kNeeds = SsdemLawTerms::needs<Law>();
+  constexpr bool kRates = kNeeds.predicted;
+  constexpr bool kHistory = kNeeds.history;
   const int size = b.size;
   // a copy: its pointers then stay in registers, which the stores to b could not otherwise
   // be proven to leave alone
@@ -92,14 +77,14 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
     const Vec3 rho = select(swap, -rho_12, rho_12);
     SsdemHistory h =
         kHistory ? SsdemHistory::unpack(slots, SsdemHistory::size * b.slot[k]) : SsdemHistory();
-    SsdemFrame f = sphere_frame<D, F, R, T>(p, n, rho, norm2(rho), h);
+    SsdemFrame f = sphere_frame<Law>(p, n, rho, norm2(rho), h);
     if constexpr (kRates && kHistory) {
       // from start_masses: the masses are not read here, nor a root taken per lane
       h.sqrt_reduced_mass = b.sqrt_mu_in[k];
       f.reduced_mass = 0.0;    // (unused: the history has the root)
     }
     SsdemContact out;
-    ssdem_law<D, F, R, T, L>(params_of(k), f, h, dt, Update, out);
+    ssdem_law<Law>(params_of(k), f, h, dt, Update, out);
     if constexpr (kHistory) b.set_history(k, h);
     set_lane(b.force, k, select(swap, -out.force, out.force));
     set_lane(b.torque_first, k, select(swap, out.torque_n, out.torque_p));
@@ -123,45 +108,21 @@ PKDDEM_SCALAR_LOOP void start_masses(SsdemBatch &b, const SsdemSphereArrays &a,
   }
 }
 
-template <bool D, bool F, bool R, bool T, bool L, bool Update>
+template <class Law, bool Update>
 void eval_batch(SsdemBatch &b, const SsdemSphereArrays &spheres, const SsdemParams *params,
                 const SsdemHistory *history, double dt)
 {
-  if constexpr ((D || R || T) && (F || R || T)) start_masses(b, spheres, history);
+  constexpr SsdemNeeds kNeeds = SsdemLawTerms::needs<Law>();
+  if constexpr (kNeeds.predicted && kNeeds.history) start_masses(b, spheres, history);
   bool uniform = true;
   for (int k = 1; k < b.size; k++) uniform &= b.param[k] == b.param[0];
   // (a run's setup, Update = false, is rare: one loop serves every batch)
   if (Update && uniform)
-    eval_lanes<D, F, R, T, L, Update>(b, spheres, UniformParams{params[b.param[0]]}, history,
-                                      dt);
+    eval_lanes<Law, Update>(b, spheres, UniformParams{params[b.param[0]]}, history, dt);
   else
-    eval_lanes<D, F, R, T, L, Update>(
+    eval_lanes<Law, Update>(
         b, spheres, TableParams{reinterpret_cast<const double *>(params), b.param}, history, dt);
 }
-
-using EvalFn = void (*)(SsdemBatch &, const SsdemSphereArrays &, const SsdemParams *,
-                        const SsdemHistory *, double);
-
-// terms.index(), and 32 for update_history; the clamp (L, 16) counts only with damping
-// (index() never sets it alone: those entries repeat the unclamped variants, unused)
-constexpr int kUpdate = SsdemTerms::kVariants;
-
-template <int I> constexpr EvalFn variant()
-{
-  constexpr bool D = I & 1, F = I & 2, R = I & 4, T = I & 8, L = D && (I & 16),
-                 Update = I & kUpdate;
-  return &eval_batch<D, F, R, T, L, Update>;
-}
-
-template <int... I>
-constexpr std::array<EvalFn, 2 * kUpdate> table(std::integer_sequence<int, I...>)
-{
-  return {variant<I>()...};
-}
-
-constexpr std::array<EvalFn, 2 * kUpdate> kVariants =
-    table(std::make_integer_sequence<int, 2 * kUpdate>{});
-
 
 /* ----------------------------------------------------------------------
    the scan of the neighbor list: the distance of every pair, and the overlapping ones listed
@@ -355,7 +316,12 @@ void PKDDEM_BATCH_EVAL(const SsdemTerms &terms, SsdemBatch &batch,
                        const SsdemSphereArrays &spheres, const SsdemParams *params,
                        const SsdemHistory *history, double dt, bool update_history)
 {
-  kVariants[terms.index() | (update_history ? kUpdate : 0)](batch, spheres, params, history, dt);
+  constexpr int kVariants = SsdemTerms::kVariants;
+  ssdem_dispatch<2 * kVariants>(terms.index() + (update_history ? kVariants : 0), [&](auto i) {
+    constexpr int index = decltype(i)::value;
+    using Law = SsdemLawOf<index % kVariants>;
+    eval_batch<Law, (index >= kVariants)>(batch, spheres, params, history, dt);
+  });
 }
 
 }    // namespace pkddem

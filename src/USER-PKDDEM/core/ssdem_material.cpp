@@ -1,30 +1,67 @@
 #include "ssdem_material.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pkddem {
 
 namespace {
-const char *const kKeywords[] = {"kn", "kt", "en", "et", "mus", "mur", "mut"};
-constexpr unsigned kLimitDampingBit = sizeof(kKeywords) / sizeof(kKeywords[0]);
-
 std::string format_value(double v)
 {
   std::ostringstream s;
   s << v;
   return s.str();
 }
+
+// The registry's entry of `key` (its index in ssdem_keywords()), or -1.
+int keyword_index(const std::string &key)
+{
+  const std::vector<SsdemKeyword> &keywords = ssdem_keywords();
+  for (std::size_t k = 0; k < keywords.size(); k++)
+    if (key == keywords[k].name) return static_cast<int>(k);
+  return -1;
+}
 }    // namespace
+
+const std::vector<SsdemKeyword> &ssdem_keywords()
+{
+  static const std::vector<SsdemKeyword> keywords = [] {
+    std::vector<std::pair<int, SsdemKeyword>> ordered;
+    SsdemLawTerms::each([&](auto *term) {
+      using Term = std::remove_pointer_t<decltype(term)>;
+      for (const auto &k : Term::keywords) {
+        double SsdemMaterial::*value = nullptr;
+        bool SsdemMaterial::*flag = nullptr;
+        if (k.value) value = k.value;
+        if (k.flag) flag = k.flag;
+        ordered.push_back({k.order, {k.name, k.pkdgrav, k.rule, value, flag}});
+      }
+    });
+    std::sort(ordered.begin(), ordered.end(),
+              [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<SsdemKeyword> out;
+    for (const auto &entry : ordered) out.push_back(entry.second);
+    return out;
+  }();
+  return keywords;
+}
 
 const std::vector<std::string> &ssdem_material_keywords()
 {
-  static const std::vector<std::string> keywords(std::begin(kKeywords), std::end(kKeywords));
-  return keywords;
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const SsdemKeyword &k : ssdem_keywords())
+      if (k.value) out.push_back(k.name);
+    return out;
+  }();
+  return names;
 }
 
 std::string restitution_problem(const std::string &key, double value, RestitutionLaw law)
@@ -42,53 +79,64 @@ std::string restitution_problem(const std::string &key, double value, Restitutio
 
 bool SsdemMaterialSpec::is_keyword(const std::string &key) const
 {
-  for (const char *k : kKeywords)
-    if (key == k) return true;
-  return false;
+  const int k = keyword_index(key);
+  return k >= 0 && ssdem_keywords()[k].value;
 }
 
 std::string SsdemMaterialSpec::set(const std::string &key, double value, RestitutionLaw law)
 {
   if (!std::isfinite(value)) return key + " must be finite, not " + format_value(value);
-  for (unsigned k = 0; k < sizeof(kKeywords) / sizeof(kKeywords[0]); k++)
-    if (key == kKeywords[k]) given |= 1u << k;
-  if (key == "kn") {
-    if (value <= 0.0) return "kn must be > 0, not " + format_value(value);
-    m.kn = value;
-    has_kn = true;
-  } else if (key == "kt") {
-    if (value < 0.0) return "kt must be >= 0, not " + format_value(value);
-    m.kt = value;
-    has_kt = true;
-  } else if (key == "en" || key == "et") {
-    const std::string problem = restitution_problem(key, value, law);
-    if (!problem.empty()) return problem;
-    (key == "en" ? m.en : m.et) = value;
-  } else if (key == "mus" || key == "mur" || key == "mut") {
-    if (value < 0.0) return key + " must be >= 0, not " + format_value(value);
-    (key == "mus" ? m.mus : key == "mur" ? m.mur : m.mut) = value;
-  } else {
-    return "unknown keyword " + key;
+  const int k = keyword_index(key);
+  if (k < 0 || !ssdem_keywords()[k].value) return "unknown keyword " + key;
+  const SsdemKeyword &keyword = ssdem_keywords()[k];
+  given |= 1u << k;
+  switch (keyword.rule) {
+    case SsdemValueRule::Positive:
+      if (value <= 0.0) return key + " must be > 0, not " + format_value(value);
+      break;
+    case SsdemValueRule::NonNegative:
+      if (value < 0.0) return key + " must be >= 0, not " + format_value(value);
+      break;
+    case SsdemValueRule::Restitution: {
+      const std::string problem = restitution_problem(key, value, law);
+      if (!problem.empty()) return problem;
+      break;
+    }
+    case SsdemValueRule::Flag:
+      break;
   }
+  m.*keyword.value = value;
+  has_kn |= key == "kn";
+  has_kt |= key == "kt";
   return "";
 }
 
 std::string SsdemMaterialSpec::restitution_problems(RestitutionLaw law, std::string *key) const
 {
-  for (unsigned k : {2u, 3u}) {    // en, et in kKeywords
-    if (!(given & (1u << k))) continue;
-    const std::string problem = restitution_problem(kKeywords[k], k == 2 ? m.en : m.et, law);
+  const std::vector<SsdemKeyword> &keywords = ssdem_keywords();
+  for (std::size_t k = 0; k < keywords.size(); k++) {
+    if (keywords[k].rule != SsdemValueRule::Restitution || !(given & (1u << k))) continue;
+    const std::string problem = restitution_problem(keywords[k].name, m.*keywords[k].value, law);
     if (problem.empty()) continue;
-    if (key) *key = kKeywords[k];
+    if (key) *key = keywords[k].name;
     return problem;
   }
   return "";
 }
 
-void SsdemMaterialSpec::set_limit_damping()
+bool SsdemMaterialSpec::is_flag(const std::string &key) const
 {
-  m.limit_damping = true;
-  given |= 1u << kLimitDampingBit;
+  const int k = keyword_index(key);
+  return k >= 0 && ssdem_keywords()[k].flag;
+}
+
+std::string SsdemMaterialSpec::set_flag(const std::string &key)
+{
+  if (!is_flag(key)) return "unknown flag " + key;
+  const int k = keyword_index(key);
+  m.*ssdem_keywords()[k].flag = true;
+  given |= 1u << k;
+  return "";
 }
 
 std::string SsdemMaterialSpec::finish()
@@ -100,26 +148,22 @@ std::string SsdemMaterialSpec::finish()
 
 void SsdemMaterialSpec::apply_given(SsdemMaterial &base) const
 {
-  double *fields[] = {&base.kn, &base.kt, &base.en, &base.et, &base.mus, &base.mur, &base.mut};
-  const double values[] = {m.kn, m.kt, m.en, m.et, m.mus, m.mur, m.mut};
-  for (unsigned k = 0; k < 7; k++)
-    if (given & (1u << k)) *fields[k] = values[k];
+  const std::vector<SsdemKeyword> &keywords = ssdem_keywords();
+  for (std::size_t k = 0; k < keywords.size(); k++) {
+    if (!(given & (1u << k))) continue;
+    if (keywords[k].value) base.*keywords[k].value = m.*keywords[k].value;
+    if (keywords[k].flag) base.*keywords[k].flag = true;
+  }
   if (has_kn && !has_kt) base.kt = 2.0 / 7.0 * m.kn;
-  if (given & (1u << kLimitDampingBit)) base.limit_damping = true;
 }
 
 SsdemMaterial mix(const SsdemMaterial &a, const SsdemMaterial &b)
 {
-  auto geom = [](double x, double y) { return std::sqrt(x * y); };
   SsdemMaterial m;
-  m.kn = geom(a.kn, b.kn);
-  m.kt = geom(a.kt, b.kt);
-  m.en = geom(a.en, b.en);
-  m.et = geom(a.et, b.et);
-  m.mus = geom(a.mus, b.mus);
-  m.mur = geom(a.mur, b.mur);
-  m.mut = geom(a.mut, b.mut);
-  m.limit_damping = a.limit_damping || b.limit_damping;
+  for (const SsdemKeyword &k : ssdem_keywords()) {
+    if (k.value) m.*k.value = std::sqrt(a.*k.value * b.*k.value);
+    if (k.flag) m.*k.flag = a.*k.flag || b.*k.flag;
+  }
   return m;
 }
 

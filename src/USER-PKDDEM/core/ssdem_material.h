@@ -11,7 +11,18 @@
 
 namespace pkddem {
 
-// The material keywords (kn kt en et mus mur mut), in the order pair_coeff ssdem documents them.
+// The material keywords of the law's terms (ssdem_terms.h), one registry for pair_coeff ssdem,
+// material files and wall files: the values (kn kt en et mus mur mut) in the order pair_coeff
+// ssdem documents them and its restart records hold them, then the flags (limit_damping).
+struct SsdemKeyword {
+  const char *name;
+  const char *pkdgrav;    // pkdgrav's name in wall files (k_n, epsn, ...), or nullptr
+  SsdemValueRule rule;
+  double SsdemMaterial::*value;    // nullptr for a flag
+  bool SsdemMaterial::*flag;       // nullptr for a value
+};
+const std::vector<SsdemKeyword> &ssdem_keywords();
+// The names of the keywords with a value (not the flags), in order.
 const std::vector<std::string> &ssdem_material_keywords();
 
 // Which contact law a coefficient of restitution is for: one rule per law, for pairs and walls
@@ -40,8 +51,11 @@ struct SsdemMaterialSpec {
   // The given en and et checked under `law` (a wall's, read under the wider hard-sphere rule,
   // once it is known to be soft); "" or what is wrong, and then *key, if given, is its key.
   std::string restitution_problems(RestitutionLaw law, std::string *key = nullptr) const;
-  // limit_damping (a flag, no value): the normal force clamped at zero
-  void set_limit_damping();
+  // Sets a flag of ssdem_keywords() (limit_damping: the normal force clamped at zero); returns
+  // "" or what is wrong.
+  std::string set_flag(const std::string &key);
+  void set_limit_damping() { set_flag("limit_damping"); }
+  bool is_flag(const std::string &key) const;
   // Applies the defaults (kt = 2/7 kn); returns "" or what is missing.
   std::string finish();
   // Overrides `base` with the values that were given (a wall's own material over a particle
@@ -49,7 +63,7 @@ struct SsdemMaterialSpec {
   void apply_given(SsdemMaterial &base) const;
 
  private:
-  unsigned given = 0;    // one bit per keyword of kKeywords, then one for limit_damping
+  unsigned given = 0;    // one bit per keyword of ssdem_keywords()
 };
 
 // Geometric-mean mixing of two finished materials, for type pairs I != J not given;

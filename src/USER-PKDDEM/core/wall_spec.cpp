@@ -71,28 +71,32 @@ const char *wall_type_name(WallType type)
   return "wall";
 }
 
-// pkdgrav's tokens, with pair_coeff ssdem's material names beside pkdgrav's
+// pkdgrav's tokens, with the material keywords of pair_coeff ssdem (ssdem_keywords()) and
+// pkdgrav's names for them
 const std::vector<WallKeyword> &wall_keywords()
 {
   using K = WallKeywordKind;
-  static const std::vector<WallKeyword> keywords = {
-      {"origin", 3, K::Geometry, ""},      {"orient", 3, K::Geometry, ""},
-      {"vertex1", 3, K::Geometry, ""},     {"vertex2", 3, K::Geometry, ""},
-      {"radius", 1, K::Geometry, ""},      {"hole-radius", 1, K::Geometry, ""},
-      {"length", 1, K::Geometry, ""},      {"taper", 1, K::Geometry, ""},
-      {"open-angle", 1, K::Geometry, ""},  {"velocity", 3, K::Motion, ""},
-      {"osc-ampl", 1, K::Motion, ""},      {"osc-freq", 1, K::Motion, ""},
-      {"osc-vec", 3, K::Motion, ""},       {"osc-phase", 1, K::Motion, ""},
-      {"ang-speed", 1, K::Motion, ""},     {"kn", 1, K::Material, "kn"},
-      {"kt", 1, K::Material, "kt"},        {"en", 1, K::Material, "en"},
-      {"et", 1, K::Material, "et"},        {"mus", 1, K::Material, "mus"},
-      {"mur", 1, K::Material, "mur"},      {"mut", 1, K::Material, "mut"},
-      {"k_n", 1, K::Material, "kn"},       {"k_t", 1, K::Material, "kt"},
-      {"epsn", 1, K::Material, "en"},      {"epst", 1, K::Material, "et"},
-      {"mu_s", 1, K::Material, "mus"},     {"mu_r", 1, K::Material, "mur"},
-      {"mu_t", 1, K::Material, "mut"},     {"limit_damping", 0, K::Material, "limit_damping"},
-      {"transparency", 1, K::Display, ""},
-      {"color", 1, K::Display, ""}};
+  static const std::vector<WallKeyword> keywords = [] {
+    std::vector<WallKeyword> out = {
+        {"origin", 3, K::Geometry, ""},      {"orient", 3, K::Geometry, ""},
+        {"vertex1", 3, K::Geometry, ""},     {"vertex2", 3, K::Geometry, ""},
+        {"radius", 1, K::Geometry, ""},      {"hole-radius", 1, K::Geometry, ""},
+        {"length", 1, K::Geometry, ""},      {"taper", 1, K::Geometry, ""},
+        {"open-angle", 1, K::Geometry, ""},  {"velocity", 3, K::Motion, ""},
+        {"osc-ampl", 1, K::Motion, ""},      {"osc-freq", 1, K::Motion, ""},
+        {"osc-vec", 3, K::Motion, ""},       {"osc-phase", 1, K::Motion, ""},
+        {"ang-speed", 1, K::Motion, ""}};
+    const std::vector<SsdemKeyword> &material = ssdem_keywords();
+    for (const SsdemKeyword &k : material)
+      if (k.value) out.push_back({k.name, 1, K::Material, k.name});
+    for (const SsdemKeyword &k : material)
+      if (k.value && k.pkdgrav) out.push_back({k.pkdgrav, 1, K::Material, k.name});
+    for (const SsdemKeyword &k : material)
+      if (k.flag) out.push_back({k.name, 0, K::Material, k.name});
+    out.push_back({"transparency", 1, K::Display, ""});
+    out.push_back({"color", 1, K::Display, ""});
+    return out;
+  }();
   return keywords;
 }
 
@@ -148,7 +152,8 @@ std::string parse_wall_words(const std::vector<std::string> &words, WallSpec &ou
     WallMotion &m = out.motion;
     const Vec3 vec{v[0], v[1], v[2]};
     if (entry->kind == WallKeywordKind::Material && entry->values == 0) {
-      out.material.set_limit_damping();    // (the one flag among them)
+      problem = out.material.set_flag(entry->material);
+      if (!problem.empty()) return key + ": " + problem;
     } else if (entry->kind == WallKeywordKind::Material) {
       // en and et under the hard-sphere rule, the wider: a wall may become one of fix hsdem's
       // (fix wall/pkd checks a soft wall's under the soft-sphere rule at its init)
