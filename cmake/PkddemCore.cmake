@@ -9,6 +9,7 @@ function(pkddem_add_core target src)
     ${core}/ssdem_batch_dispatch.cpp
     ${core}/ssdem_material.cpp
     ${core}/contact_history_store.cpp
+    ${core}/ssdem_contact_slots.cpp
     ${core}/multipole.cpp
     ${core}/local_expansion.cpp
     ${core}/gravity_kernels.cpp

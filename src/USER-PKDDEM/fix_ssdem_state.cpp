@@ -3,7 +3,9 @@
 
 #include "fix_ssdem_state.h"
 
-#include "pair_ssdem.h"
+#include "core/ssdem_types.h"
+
+#include "pair.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -25,7 +27,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair(nullptr), store(pkddem::SsdemHistory::size), latest(0),
+    Fix(lmp, narg, arg), owner(nullptr), store(pkddem::SsdemHistory::size), latest(0),
     drift_every_step(true), drift_kept(false), comm_drift(false)
 {
   if (narg != 3)
@@ -69,16 +71,18 @@ int FixSsdemState::setmask()
 #endif
 }
 
+bool FixSsdemState::owned() const { return owner && force->pair == owner->owner_style(); }
+
 // Only for the pair style that created this fix, while it is the active one, and only for
 // what its terms need: a scene without friction or damping pays for neither.
 bool FixSsdemState::keeps_history() const
 {
-  return pair && force->pair == pair && pair->terms_need_history();
+  return owned() && owner->terms_need_history();
 }
 
 bool FixSsdemState::predicts() const
 {
-  return pair && force->pair == pair && pair->terms_need_prediction();
+  return owned() && owner->terms_need_prediction();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -88,9 +92,9 @@ void FixSsdemState::save_history()
   if (!keeps_history()) return;
   // a newton list holds each contact with a ghost on one rank only: the ghost's entry goes
   // to its owner (collective: every rank makes the same choice), which then holds both atoms'
-  if (pair->save_history(store)) {
+  if (owner->save_history(store)) {
     pkdcompat::reverse_comm_variable(comm, this);
-    for (int i = pair->listed_nlocal(); i < store.size(); i++) store.clear(i);
+    for (int i = owner->listed_nlocal(); i < store.size(); i++) store.clear(i);
   }
   // the most one atom sends when it migrates
   pkdcompat::set_maxexchange(this, comm, 3 * NV + store.max_packed_size(atom->nlocal));
@@ -115,7 +119,7 @@ void FixSsdemState::pre_exchange() { save_history(); }
 
 void FixSsdemState::post_neighbor()
 {
-  if (keeps_history()) pair->load_history(store);
+  if (keeps_history()) owner->load_history(store);
 }
 
 void FixSsdemState::post_run() { save_history(); }
@@ -177,7 +181,7 @@ void FixSsdemState::record_end_velocities()
 
 void FixSsdemState::setup_pre_force(int)
 {
-  if (pair && force->pair == pair) pair->check_timestep();
+  if (owned()) owner->check_timestep();
   if (!predicts()) return;
   double **v = atom->v, **omega = atom->omega;
   const VelocityRecord &end = end_latest();
@@ -220,7 +224,7 @@ bool FixSsdemState::drift_needed() const
 void FixSsdemState::pre_force(int)
 {
   // after a re-neighboring, atoms may have been inserted, resized or retyped
-  if (neighbor->ago == 0 && pair && force->pair == pair) pair->check_timestep();
+  if (neighbor->ago == 0 && owned()) owner->check_timestep();
   if (!predicts()) return;
   // kept for a later setup or single() only: this step's forces read the drift velocities
   // from atom->v
@@ -245,7 +249,7 @@ void FixSsdemState::end_of_step()
   if (predicts()) record_end_velocities();
   // a restart file is written after this step: a newton list's history is saved here, on
   // every rank (it communicates), not in the first per-atom query of the file's writer
-  if (keeps_history() && pair->has_newton_list() && pair->history_is_newer() &&
+  if (keeps_history() && owner->has_newton_list() && owner->history_is_newer() &&
       pkdcompat::restart_written_at(output, update->ntimestep))
     save_history();
 }
@@ -370,7 +374,7 @@ int FixSsdemState::unpack_exchange(int nlocal, double *buf)
 
 int FixSsdemState::pack_restart(int i, double *buf)
 {
-  if (keeps_history() && pair->history_is_newer()) save_history();
+  if (keeps_history() && owner->history_is_newer()) save_history();
   const int size = size_restart(i);
   buf[0] = size;
   const int m = pack_velocities(i, buf + 1);
@@ -389,7 +393,7 @@ void FixSsdemState::unpack_restart(int nlocal, int nth)
 
 int FixSsdemState::size_restart(int i)
 {
-  if (keeps_history() && pair->history_is_newer()) save_history();
+  if (keeps_history() && owner->history_is_newer()) save_history();
   return 1 + 3 * NV + store.packed_size(i);
 }
 
@@ -397,7 +401,7 @@ int FixSsdemState::size_restart(int i)
 // record, for all ranks: the largest over the ranks (it is called on every rank).
 int FixSsdemState::maxsize_restart()
 {
-  if (keeps_history() && pair->history_is_newer()) save_history();
+  if (keeps_history() && owner->history_is_newer()) save_history();
   const int mine = 1 + 3 * NV + store.max_packed_size(atom->nlocal);
   int all = mine;
   MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MAX, world);

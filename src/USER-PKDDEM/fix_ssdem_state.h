@@ -11,17 +11,14 @@
 
 #include "engine/engine_compat.h"
 #include "fix.h"
+#include "ssdem_state_link.h"
 
 #include "core/contact_history_store.h"
 
 namespace LAMMPS_NS {
 
-class PairSSDEM;
-
-class FixSsdemState : public Fix {
+class FixSsdemState : public Fix, public SsdemStateKeeper {
  public:
-  static constexpr const char *STYLE = "PKDDEM/SSDEM/STATE";
-
   // Per-atom velocity records (v and omega), for owned and ghost atoms:
   // `drift`, the drift velocities the last force evaluation used, and the velocities at the
   // end of the last two steps, end_latest() and end_before(). A force evaluation predicts
@@ -32,11 +29,8 @@ class FixSsdemState : public Fix {
   // run's last step, steps that write restart files, every step while a compute pair/local
   // exists); after any other force evaluation it holds NaN, and a setup then starts the
   // prediction afresh.
-  // A record is laid out as atom->v and atom->omega, and copied from them whole; an atom
-  // sends and stores its NV values v then omega.
-  struct VelocityRecord {
-    double **v = nullptr, **omega = nullptr;
-  };
+  // A record (VelocityRecord, ssdem_state_link.h) is laid out as atom->v and atom->omega, and
+  // copied from them whole; an atom sends and stores its NV values v then omega.
   static constexpr int NV = 6;
 
   FixSsdemState(class LAMMPS *, int, char **);
@@ -97,15 +91,25 @@ class FixSsdemState : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
 
-  PairSSDEM *pair;                      // set by the pair style that owns this fix
+  // SsdemStateKeeper: for the pair style that owns this fix
+  void set_owner(SsdemStateOwner *o) override { owner = o; }
+  pkddem::ContactHistoryStore &history_store() override { return store; }
+  const VelocityRecord &drift_velocities() const override { return drift; }
+  const VelocityRecord &end_latest() const override { return end_vel[latest]; }
+  const VelocityRecord &end_before() const override { return end_vel[1 - latest]; }
+#if PKDDEM_LIGGGHTS
+  bigint list_builds() const override { return list_generation; }
+#else
+  bigint list_builds() const override { return -1; }    // (LAMMPS's: neighbor->ncalls)
+#endif
+
+ private:
+  SsdemStateOwner *owner;    // set by the pair style that owns this fix
   // per atom: partner IDs and SsdemHistory (ghosts hold entries only while a newton list sends
   // them to their owners)
   pkddem::ContactHistoryStore store;
   VelocityRecord drift;
-  const VelocityRecord &end_latest() const { return end_vel[latest]; }
-  const VelocityRecord &end_before() const { return end_vel[1 - latest]; }
-
- private:
+  bool owned() const;    // the owner is the active pair style
   bool keeps_history() const;
   bool predicts() const;
   void save_history();

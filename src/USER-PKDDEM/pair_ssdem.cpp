@@ -4,7 +4,6 @@
 
 #include "pair_ssdem.h"
 
-#include "fix_ssdem_state.h"
 #include "fix_wall_pkd.h"
 #include "pkddem_citations.h"
 
@@ -302,10 +301,10 @@ void PairSSDEM::init_style()
   speed_warned = false;
 
   if (!fix_state) {
-    fix_state = dynamic_cast<FixSsdemState *>(
+    fix_state = dynamic_cast<SsdemStateKeeper *>(
         pkdcompat::replace_fix(modify, std::string(STATE_FIX_ID) + "_PLACEHOLDER",
-                               std::string(STATE_FIX_ID) + " all " + FixSsdemState::STYLE));
-    fix_state->pair = this;
+                               std::string(STATE_FIX_ID) + " all " + SsdemStateKeeper::STYLE));
+    fix_state->set_owner(this);
   }
 
   fix_rigid = nullptr;
@@ -479,13 +478,13 @@ pkddem::SsdemSphereArrays PairSSDEM::sphere_arrays(bool drift, bool before) cons
   a.v = flat(atom->v);
   a.omega = flat(atom->omega);
   if (Rates) {
-    const FixSsdemState::VelocityRecord &end =
+    const SsdemStateKeeper::VelocityRecord &end =
         before ? fix_state->end_before() : fix_state->end_latest();
     a.v_end = flat(end.v);
     a.omega_end = flat(end.omega);
     if (drift) {
-      a.v = flat(fix_state->drift.v);
-      a.omega = flat(fix_state->drift.omega);
+      a.v = flat(fix_state->drift_velocities().v);
+      a.omega = flat(fix_state->drift_velocities().omega);
     }
   }
   a.radius = atom->radius;
@@ -557,7 +556,7 @@ SsdemSphere PairSSDEM::sphere(int i) const
 #if PKDDEM_LIGGGHTS    // no post_neighbor hook in LIGGGHTS: the state fix counts list builds
 inline bigint PairSSDEM::list_generation() const
 {
-  return fix_state ? fix_state->list_generation : -2;
+  return fix_state ? fix_state->list_builds() : -2;
 }
 #else
 inline bigint PairSSDEM::list_generation() const { return neighbor->ncalls; }
@@ -580,32 +579,18 @@ void PairSSDEM::compute(int eflag, int vflag)
 // of them at once, vectorised (flush_batch), and its forces and torques are added to the atoms.
 template <bool kHistory, bool kRates> void PairSSDEM::eval()
 {
-  if (kHistory && slots_built_at != list_generation()) load_history(fix_state->store);
+  if (kHistory && slots_built_at != list_generation())
+    load_history(fix_state->history_store());
 
-  pkddem::SsdemNeighborList neighbors;
-  neighbors.inum = list->inum;
-  neighbors.ilist = list->ilist;
-  neighbors.numneigh = list->numneigh;
-  neighbors.firstneigh = list->firstneigh;
-  neighbors.index_mask = NEIGHMASK;
-
+  const pkddem::SsdemNeighborList neighbors = neighbor_list();
   pkddem::SsdemScanArrays arrays;
   arrays.x = flat(atom->x);
   arrays.radius = atom->radius;
   arrays.type = atom->type;
   arrays.type_row = ntypes1;
-  static_assert(sizeof(tagint) == 4 || sizeof(tagint) == 8, "IDs of 32 or 64 bits");
-  if constexpr (sizeof(tagint) == 8)
-    arrays.id64 = reinterpret_cast<const std::int64_t *>(atom->tag);
-  else
-    arrays.id32 = reinterpret_cast<const std::int32_t *>(atom->tag);
-  if (kHistory) {
-    arrays.first_entry = first_entry.data();
-    arrays.touching = touching.data();
-    arrays.slot_of = slot_of.data();
-    arrays.slots = slots.data();
-    arrays.slots_used = &slots_used;
-  }
+  arrays.id64 = ids64();
+  arrays.id32 = ids32();
+  if (kHistory) contact_slots.feed(arrays);
 
   const bool advance = !update->setupflag;    // as stock LAMMPS: setup does not age contacts
   BatchSink sink{this, sphere_arrays<kRates>(!advance, !advance), advance};
@@ -618,7 +603,8 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
 {
   pkddem::SsdemBatch &b = *batch;
   if (b.size == 0) return;
-  pkddem::ssdem_batch_eval(terms, b, spheres, params.data(), slots.data(), update->dt, advance);
+  pkddem::SsdemHistory *slots = contact_slots.slots();
+  pkddem::ssdem_batch_eval(terms, b, spheres, params.data(), slots, update->dt, advance);
 
   double *f = flat(atom->f);
   double *torque = flat(atom->torque);
@@ -705,38 +691,33 @@ void PairSSDEM::overlap_alarm(int i, int j, double overlap, double radius) const
    so both atoms of a pair keep identical values)
 ------------------------------------------------------------------------- */
 
+// The list as the core reads it (LAMMPS's layout).
+pkddem::SsdemNeighborList PairSSDEM::neighbor_list() const
+{
+  pkddem::SsdemNeighborList neighbors;
+  neighbors.inum = list->inum;
+  neighbors.ilist = list->ilist;
+  neighbors.numneigh = list->numneigh;
+  neighbors.firstneigh = list->firstneigh;
+  neighbors.index_mask = NEIGHMASK;
+  return neighbors;
+}
+
+// The atoms' IDs in the width of tagint (the other is nullptr).
+static_assert(sizeof(tagint) == 4 || sizeof(tagint) == 8, "IDs of 32 or 64 bits");
+const std::int64_t *PairSSDEM::ids64() const
+{
+  return sizeof(tagint) == 8 ? reinterpret_cast<const std::int64_t *>(atom->tag) : nullptr;
+}
+
+const std::int32_t *PairSSDEM::ids32() const
+{
+  return sizeof(tagint) == 4 ? reinterpret_cast<const std::int32_t *>(atom->tag) : nullptr;
+}
+
 void PairSSDEM::load_history(pkddem::ContactHistoryStore &store)
 {
-  const int inum = list->inum;
-  const int *ilist = list->ilist;
-  const tagint *tag = atom->tag;
-  first_entry.resize(inum + 1);
-  ilist_of_atom.assign(atom->nlocal, -1);
-  first_entry[0] = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    first_entry[ii + 1] = first_entry[ii] + list->numneigh[ilist[ii]];
-    ilist_of_atom[ilist[ii]] = ii;
-  }
-  const int entries = first_entry[inum];
-  // (slots past slots_used are emptied when a contact takes them)
-  if (static_cast<int>(slots.size()) < entries) slots.resize(entries);
-  touching.assign(entries, 0);
-  slot_of.assign(entries, -1);
-  slots_used = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double *values = store.find(i, tag[j]);
-      if (values) {
-        const int entry = first_entry[ii] + jj;
-        slots[slots_used] = SsdemHistory::unpack(values);
-        slot_of[entry] = slots_used++;
-        touching[entry] = 1;
-      }
-    }
-  }
+  contact_slots.load(neighbor_list(), atom->nlocal, ids64(), ids32(), store);
   nlocal_listed = atom->nlocal;
   nall_listed = atom->nlocal + atom->nghost;
   slots_built_at = list_generation();
@@ -746,44 +727,19 @@ bool PairSSDEM::save_history(pkddem::ContactHistoryStore &store)
 {
   // slots of an older list than the current one: the store is already the only record
   if (slots_built_at != list_generation()) return false;
+  history_dirty = false;
   // (the atom counts of the list's build: a fix may have added atoms since)
   const int nlocal = nlocal_listed;
-  for (int i = 0; i < (newton_list ? nall_listed : nlocal); i++) store.clear(i);
-  history_dirty = false;
-
-  const tagint *tag = atom->tag;
-  double values[SsdemHistory::size];
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int entry = first_entry[ii] + jj;
-      if (!touching[entry]) continue;
-      const SsdemHistory &h = slots[slot_of[entry]];
-      if (!h.in_contact()) continue;
-      const int j = jlist[jj] & NEIGHMASK;
-      h.pack(values);
-      store.add(i, tag[j], values);
-      if (newton_list || j < nlocal) store.add(j, tag[i], values);
-    }
-  }
+  const bool newton = newton_list;
+  contact_slots.save(neighbor_list(), newton ? nall_listed : nlocal, ids64(), ids32(), store,
+                     [&](int j) { return newton || j < nlocal; });
   return newton_list;
 }
 
 const SsdemHistory *PairSSDEM::history_of(int i, int j) const
 {
   if (slots_built_at != list_generation()) return nullptr;
-  for (int pass = 0; pass < 2; pass++, std::swap(i, j)) {
-    if (i >= static_cast<int>(ilist_of_atom.size()) || ilist_of_atom[i] < 0) continue;
-    const int ii = ilist_of_atom[i];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      if ((jlist[jj] & NEIGHMASK) != j) continue;
-      const int slot = slot_of[first_entry[ii] + jj];
-      return slot >= 0 ? &slots[slot] : nullptr;
-    }
-  }
-  return nullptr;
+  return contact_slots.find(neighbor_list(), i, j);
 }
 
 /* ----------------------------------------------------------------------
@@ -831,6 +787,9 @@ double PairSSDEM::single(int i, int j, int itype, int jtype, double rsq, double,
 // record: it needs a new format (and this reader keeps reading the old ones).
 static constexpr int RESTART_FORMAT = 2;
 static constexpr std::size_t RESTART_VALUES = 7, RESTART_FLAGS = 1;
+static_assert(pkddem::SsdemLawTerms::kValues == RESTART_VALUES &&
+                  pkddem::SsdemLawTerms::kFlags == RESTART_FLAGS,
+              "the material's keywords changed: give the restart records a new RESTART_FORMAT");
 
 // The material keywords' values and flags, in the registry's order.
 static std::vector<double SsdemMaterial::*> restart_values()
@@ -849,21 +808,10 @@ static std::vector<bool SsdemMaterial::*> restart_flags()
   return fields;
 }
 
-// (a defect of the build, not of the input: found by the restart tests)
-template <class ErrorOf>
-static void check_restart_layout(const ErrorOf &error, std::size_t values, std::size_t flags)
-{
-  if (values != RESTART_VALUES || flags != RESTART_FLAGS)
-    error->all(FLERR, "Pair style ssdem: the material has {} values and {} flags, restart format "
-               "{} {} and {}: give the restart records a new format", values, flags,
-               RESTART_FORMAT, RESTART_VALUES, RESTART_FLAGS);
-}
-
 void PairSSDEM::write_restart(FILE *fp)
 {
   const auto value_fields = restart_values();
   const auto flag_fields = restart_flags();
-  check_restart_layout(error, value_fields.size(), flag_fields.size());
   write_restart_settings(fp);
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
@@ -886,7 +834,6 @@ void PairSSDEM::read_restart(FILE *fp)
   allocate();
   const auto value_fields = restart_values();
   const auto flag_fields = restart_flags();
-  check_restart_layout(error, value_fields.size(), flag_fields.size());
   const int me = comm->me;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
@@ -951,7 +898,5 @@ void PairSSDEM::read_restart_settings(FILE *fp)
 
 double PairSSDEM::memory_usage()
 {
-  return Pair::memory_usage() + slots.capacity() * sizeof(SsdemHistory) +
-      (first_entry.capacity() + ilist_of_atom.capacity() + slot_of.capacity()) * sizeof(int) +
-      touching.capacity();
+  return Pair::memory_usage() + contact_slots.memory_bytes();
 }

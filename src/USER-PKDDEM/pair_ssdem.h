@@ -5,10 +5,12 @@
 
 #include "engine/engine_compat.h"
 #include "pair.h"
+#include "ssdem_state_link.h"
 
 #include "core/contact_history_store.h"
 #include "core/ssdem_batch.h"
 #include "core/ssdem_contact.h"
+#include "core/ssdem_contact_slots.h"
 
 #include <memory>
 #include <set>
@@ -17,9 +19,7 @@
 
 namespace LAMMPS_NS {
 
-class FixSsdemState;
-
-class PairSSDEM : public Pair {
+class PairSSDEM : public Pair, public SsdemStateOwner {
  public:
   PairSSDEM(class LAMMPS *);
   ~PairSSDEM() override;
@@ -54,20 +54,15 @@ class PairSSDEM : public Pair {
 #endif
   double memory_usage() override;
 
-  // Contact history between the neighbor list's per-pair slots and the per-atom store
-  // (called by FixSsdemState around neighbor builds, atom migration and restarts).
-  // save_history returns true when it also wrote ghosts' entries (a newton list), which the
-  // caller must send to their owners; atoms from listed_nlocal() on have no entries of their own
-  void load_history(pkddem::ContactHistoryStore &);
-  bool save_history(pkddem::ContactHistoryStore &);
-  int listed_nlocal() const { return nlocal_listed; }
-  bool has_newton_list() const { return newton_list; }
-  bool history_is_newer() const { return history_dirty; }
-  bool terms_need_history() const { return terms.history(); }
-  bool terms_need_prediction() const
-  {
-    return terms.rates() || prediction_requested;
-  }
+  // SsdemStateOwner: for the state fix (ssdem_state_link.h)
+  Pair *owner_style() override { return this; }
+  void load_history(pkddem::ContactHistoryStore &) override;
+  bool save_history(pkddem::ContactHistoryStore &) override;
+  int listed_nlocal() const override { return nlocal_listed; }
+  bool has_newton_list() const override { return newton_list; }
+  bool history_is_newer() const override { return history_dirty; }
+  bool terms_need_history() const override { return terms.history(); }
+  bool terms_need_prediction() const override { return terms.rates() || prediction_requested; }
   // a fix whose own contacts need predicted velocities (fix wall/pkd with damping) asks for
   // them at each init, after this style's
   void request_prediction() { prediction_requested = true; }
@@ -86,7 +81,7 @@ class PairSSDEM : public Pair {
   // after each re-neighboring (FixSsdemState), where atoms may have been inserted, resized or
   // retyped. One reduction per call; the type pairs and walls are re-checked only when a
   // type's lightest sphere got lighter or the timestep changed.
-  void check_timestep();
+  void check_timestep() override;
 
   static constexpr const char *STATE_FIX_ID = "PKDDEM_SSDEM_STATE";
   // Opens pkddem's restart records of a newer layout (the pair's coefficients, fix wall/pkd's
@@ -114,6 +109,9 @@ class PairSSDEM : public Pair {
   template <bool Rates>
   pkddem::SsdemSphereArrays sphere_arrays(bool drift, bool before) const;
   const pkddem::SsdemHistory *history_of(int i, int j) const;
+  pkddem::SsdemNeighborList neighbor_list() const;
+  const std::int64_t *ids64() const;
+  const std::int32_t *ids32() const;
 
   // settings
   double overlap_warn, overlap_error;
@@ -150,16 +148,9 @@ class PairSSDEM : public Pair {
   std::unique_ptr<pkddem::SsdemBatch> batch;
   bool build_reported = false;
 
-  // contact history, per neighbor-list entry (first_entry[ii] + jj): whether it touched at the
-  // last evaluation, and its slot: the list's contacts hold the first slots, in list order,
-  // and those that form later the next ones (core/ssdem_batch.h, SsdemScanArrays)
-  FixSsdemState *fix_state;
-  std::vector<pkddem::SsdemHistory> slots;    // room for one per entry
-  int slots_used = 0;
-  std::vector<unsigned char> touching;
-  std::vector<int> slot_of;          // per entry, or -1
-  std::vector<int> first_entry;      // per ilist position, size inum + 1
-  std::vector<int> ilist_of_atom;    // per local atom: its ilist position, or -1
+  // contact history: a slot per contact of the neighbor list (core/ssdem_contact_slots.h)
+  SsdemStateKeeper *fix_state;
+  pkddem::SsdemContactSlots contact_slots;
   bigint slots_built_at;    // list_generation() when the slots were filled
   int nlocal_listed = 0, nall_listed = 0;    // atom counts when the slots were filled
   bool newton_list = false;    // a newton list: contacts with ghosts on one rank only

@@ -12,6 +12,7 @@
 
 #include "ssdem_types.h"
 
+#include <iterator>
 #include <limits>
 #include <type_traits>
 #include <utility>
@@ -375,6 +376,15 @@ template <class... Terms> struct SsdemTermList {
   struct Material : Terms::Material... {};
   struct Params : Terms::Params... {};
   static constexpr int kParamsSize = (Terms::Params::size + ... + 0);
+  // how many of the terms' keywords take a value, and how many are flags
+  template <class Term> static constexpr int flags_of()
+  {
+    int n = 0;
+    for (const auto &k : Term::keywords) n += k.flag != nullptr;
+    return n;
+  }
+  static constexpr int kFlags = (flags_of<Terms>() + ... + 0);
+  static constexpr int kValues = (static_cast<int>(std::size(Terms::keywords)) + ... + 0) - kFlags;
 
   template <class F> static void each(F &&f) { (f(static_cast<Terms *>(nullptr)), ...); }
   template <class Law> static constexpr SsdemNeeds needs()
