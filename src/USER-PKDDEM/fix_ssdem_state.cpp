@@ -27,34 +27,23 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSsdemState::FixSsdemState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), owner(nullptr), store(pkddem::SsdemHistory::size), latest(0),
+    FixPerAtomState(lmp, narg, arg), owner(nullptr), store(pkddem::SsdemHistory::size), latest(0),
     drift_every_step(true), drift_kept(false), comm_drift(false)
 {
   if (narg != 3)
     error->all(FLERR, "Fix {} is internal to pair_style ssdem: takes no arguments", STYLE);
-  restart_peratom = 1;
   restart_global = 1;    // the simulation time (write_restart below)
   create_attribute = 1;
-#if PKDDEM_LIGGGHTS
-  // LIGGGHTS resets every atom of a just-created fix with set_arrays at the next run's setup,
-  // after that setup's forces, and so would erase the state this fix already set (or read
-  // from a restart file): its atoms are initialised here instead
-  just_created = 0;
-#else
+#if !PKDDEM_LIGGGHTS
   maxexchange_dynamic = 1;
   maxexchange = 3 * NV + 1;
 #endif
   comm_forward = 2 * NV;    // at most drift and end_before()
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  atom->add_callback(pkdcompat::ATOM_GROW);
-  atom->add_callback(pkdcompat::ATOM_RESTART);
+  attach_per_atom(RestartRecords::Yes);
 }
 
 FixSsdemState::~FixSsdemState()
 {
-  atom->delete_callback(id, pkdcompat::ATOM_GROW);
-  atom->delete_callback(id, pkdcompat::ATOM_RESTART);
   for (VelocityRecord *r : {&drift, &end_vel[0], &end_vel[1]}) {
     memory->destroy(r->v);
     memory->destroy(r->omega);
@@ -384,10 +373,8 @@ int FixSsdemState::pack_restart(int i, double *buf)
 
 void FixSsdemState::unpack_restart(int nlocal, int nth)
 {
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const double *block = &extra[nlocal][m + 1];
+  int count = 0;
+  const double *block = restart_record(nlocal, nth, count);
   store.unpack(nlocal, block + unpack_velocities(nlocal, block));
 }
 

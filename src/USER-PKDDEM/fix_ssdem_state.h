@@ -10,6 +10,7 @@
 #define LMP_FIX_SSDEM_STATE_H
 
 #include "engine/engine_compat.h"
+#include "engine/fix_per_atom_state.h"
 #include "fix.h"
 #include "ssdem_state_link.h"
 
@@ -17,7 +18,7 @@
 
 namespace LAMMPS_NS {
 
-class FixSsdemState : public Fix, public SsdemStateKeeper {
+class FixSsdemState : public FixPerAtomState, public SsdemStateKeeper {
  public:
   // Per-atom velocity records (v and omega), for owned and ghost atoms:
   // `drift`, the drift velocities the last force evaluation used, and the velocities at the
