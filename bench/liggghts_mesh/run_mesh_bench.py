@@ -1,6 +1,6 @@
 """STL mesh walls: pkddem's `fix wall/pkd stl` (LAMMPS, pair ssdem) against LIGGGHTS 3.8's
 `fix mesh/surface` + `fix wall/gran model hooke/stiffness tangential history` (pair gran of the
-same model), on the same meshes and the same spheres (issue 17).
+same model), on the same meshes and the same spheres.
 
 Meshes (ASCII STL, written here, read by both codes):
   plate   a flat square plate, 0.15 m across, an 80 x 80 grid of squares split along a diagonal:

@@ -1,4 +1,4 @@
-"""fix gravity/tree in real decks (issue 5): forces and energy against an independent direct sum,
+"""fix gravity/tree in real decks: forces and energy against an independent direct sum,
 1 vs 2 ranks, a two-body orbit, Ewald lattices, restart, and malformed commands.
 
 The reference sums are numpy, written here from Newton's law, independent of the plugin's code.

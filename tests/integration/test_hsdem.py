@@ -1,4 +1,4 @@
-"""fix hsdem in real decks (issue 4): two-body collisions against the seed's formulas, worked
+"""fix hsdem in real decks: two-body collisions against the formulas of hard_sphere.h, worked
 here in numpy; conservation; Newton's cradle; tunnelling; merging; Haff's law; 1 vs 2 ranks;
 restart; malformed commands.
 

@@ -1,4 +1,4 @@
-"""fix hsdem against REBOUND (issue 4, test 6): the same granular gas from identical initial
+"""fix hsdem against REBOUND: the same granular gas from identical initial
 conditions, REBOUND with `collision line` and `collision_resolve hardsphere` (spins off: fix
 hsdem with et = 1, smooth spheres), no gravity, a periodic box.
 

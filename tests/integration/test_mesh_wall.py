@@ -1,4 +1,4 @@
-"""fix wall/pkd stl as one mesh wall (issue 17): a flat STL mesh must be the plane.
+"""fix wall/pkd stl as one mesh wall: a flat STL mesh must be the plane.
 
 A sphere resting on a flat square of two facets has the plane's rest overlap m g / kn on the
 diagonal, on a vertex and inside a facet (each facet an independent triangle, as before, gave

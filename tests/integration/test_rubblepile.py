@@ -1,4 +1,4 @@
-"""examples/rubblepile (issue 5's example) at reduced size: a spinning cloud of grains collapses
+"""examples/rubblepile at reduced size: a spinning cloud of grains collapses
 under fix gravity/tree into a pile held by pair_style ssdem contacts.
 
 Checks: it collapses (radius of gyration down by more than 15%) and settles (the kinetic energy

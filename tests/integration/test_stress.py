@@ -1,4 +1,4 @@
-"""Stress battery (issue 16): stiff, extreme and careless input for each of the four styles.
+"""Stress battery: stiff, extreme and careless input for each of the four styles.
 
 For pair_style ssdem, fix wall/pkd, fix hsdem and fix gravity/tree, a table of at least 30 small
 decks each: NaN, inf, negative, zero and huge values (literal 'nan', 'inf', '1e400' and inf/NaN

@@ -1,4 +1,4 @@
-"""fix wall/pkd's output (issue 17): the global array of one row per wall, compute
+"""fix wall/pkd's output: the global array of one row per wall, compute
 wall/pkd/atom, the vtk keyword's wall files, and stl smooth-angle.
 
 1. Two spheres resting on two of a wall file's three walls: each row holds its sphere's weight

@@ -1,5 +1,5 @@
 """fix wall/pkd: agreement with stock fix wall/gran, rank-count invariance, the restart round
-trip, and malformed wall commands and files (issue 3, "Tests that must exist and pass" 4 and 6).
+trip, and malformed wall commands and files.
 
 1. Stock agreement at `run 0`: equal spheres (zero spins, empty history, no sphere-sphere
    contact) overlapping a floor and the inside of a cylinder, some both (at the corner). With

@@ -1,4 +1,4 @@
-// Mesh walls (issue 17): topology, the one-contact-per-surface rule, the grid search and the
+// Mesh walls: topology, the one-contact-per-surface rule, the grid search and the
 // per-atom contact slots of core/mesh_surface.h.
 #include "core/mesh_surface.h"
 #include "core/wall_geometry.h"

@@ -1,4 +1,4 @@
-// pkddem: triangle meshes as one wall (issue 17): facets with their topology (vertices welded,
+// pkddem: triangle meshes as one wall: facets with their topology (vertices welded,
 // edges with their facets), a uniform-grid search for the facets near a sphere, a contact
 // resolver that gives one contact per sphere per smooth surface, and the per-atom contact
 // slots that carry each contact's history from facet to facet. Engine-free; used by fix

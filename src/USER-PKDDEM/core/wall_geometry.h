@@ -1,8 +1,8 @@
 // pkddem: the geometry of pkdgrav's walls (Richardson et al. 2011 and the later pkdgrav code):
 // where a sphere touches each kind of wall, along which normal, and by how much it overlaps.
 // Engine-free. Walls are infinitely thin, two-sided surfaces; the contact normal points from
-// the wall's nearest point to the sphere's centre. Groundwork for fix wall/pkd (issue 3): the
-// contact law, wall motion and the LAMMPS fix are not here yet.
+// the wall's nearest point to the sphere's centre. A wall's words and motion are in
+// wall_spec.h, its contact law in ssdem_contact.h; fix wall/pkd and fix hsdem use them.
 #ifndef PKDDEM_CORE_WALL_GEOMETRY_H
 #define PKDDEM_CORE_WALL_GEOMETRY_H
 

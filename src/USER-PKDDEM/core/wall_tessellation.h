@@ -1,4 +1,4 @@
-// pkddem: walls as triangles, for viewers (fix wall/pkd's vtk keyword; issue 17). Each wall at
+// pkddem: walls as triangles, for viewers (fix wall/pkd's vtk keyword). Each wall at
 // a time, its motion applied, as a triangle mesh whose vertices lie on the analytic surface:
 //   plane:             the polygon where it cuts the box [lo, hi] (the simulation box); a
 //                      plane that misses the box, a square of the box's diagonal centred on
