@@ -23,6 +23,8 @@ function(pkddem_add_core target src)
     ${core}/hsdem_drift.cpp
     ${core}/wall_geometry.cpp
     ${core}/wall_spec.cpp
+    ${core}/wall_motion.cpp
+    ${core}/stl_file.cpp
     ${core}/wall_first_contact.cpp
     ${core}/mesh_surface.cpp
     ${core}/wall_tessellation.cpp)

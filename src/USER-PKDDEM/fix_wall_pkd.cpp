@@ -8,6 +8,7 @@
 #include "pkddem_citations.h"
 
 #include "core/keyword_list.h"
+#include "core/stl_file.h"
 #include "core/wall_tessellation.h"
 
 #include "engine/engine_compat.h"

@@ -10,7 +10,7 @@
 
 #include "core/mesh_surface.h"
 #include "core/ssdem_contact.h"
-#include "core/wall_spec.h"
+#include "core/wall_motion.h"
 
 #include <memory>
 #include <string>

@@ -1,3 +1,5 @@
+#include "core/stl_file.h"
+#include "core/wall_motion.h"
 #include "core/wall_spec.h"
 
 #include <gtest/gtest.h>

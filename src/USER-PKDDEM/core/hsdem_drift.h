@@ -47,7 +47,7 @@
 #define PKDDEM_CORE_HSDEM_DRIFT_H
 
 #include "hard_sphere.h"
-#include "wall_spec.h"
+#include "wall_motion.h"
 
 #include <cstdint>
 #include <queue>

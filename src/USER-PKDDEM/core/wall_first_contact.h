@@ -3,7 +3,7 @@
 #ifndef PKDDEM_CORE_WALL_FIRST_CONTACT_H
 #define PKDDEM_CORE_WALL_FIRST_CONTACT_H
 
-#include "wall_spec.h"
+#include "wall_motion.h"
 
 namespace pkddem {
 

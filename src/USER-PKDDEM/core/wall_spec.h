@@ -1,7 +1,7 @@
 // pkddem: walls as pkdgrav users write them (Richardson et al. 2011, and the later pkdgrav
-// code): the words of a wall (its type, geometry, motion, material and transparency), wall
-// files of such blocks, STL meshes as sets of triangle walls, and where a moving wall is at a
-// time. Engine-free; used by fix wall/pkd and fix hsdem.
+// code): the words of a wall (its type, geometry, motion, material and transparency) and wall
+// files of such blocks. Where a moving wall is at a time: wall_motion.h; STL files:
+// stl_file.h. Engine-free; used by fix wall/pkd and fix hsdem.
 #ifndef PKDDEM_CORE_WALL_SPEC_H
 #define PKDDEM_CORE_WALL_SPEC_H
 
@@ -60,48 +60,6 @@ std::string parse_wall(const std::vector<std::string> &words, WallSpec &out,
 // A wall file: blocks that each start with "wall", one keyword and its values a line (or any
 // layout: words are read in order); '#' starts a comment.
 bool read_wall_file(const std::string &path, std::vector<WallSpec> &walls, std::string &error);
-
-// The triangles of an ASCII or binary STL file, scaled by `scale` and then shifted by `shift`.
-bool read_stl(const std::string &path, double scale, const Vec3 &shift,
-              std::vector<WallGeometry> &triangles, std::string &error);
-
-// The wall's geometry at time t (origin moved; a rectangle's or triangle's edges turned about
-// orient by ang_speed t; the other shapes are symmetric about orient and do not change).
-WallGeometry wall_at(const WallSpec &wall, double t);
-
-// Velocity of the wall's material at `point` (on the wall at time t).
-Vec3 wall_velocity_at(const WallSpec &wall, const WallGeometry &now, const Vec3 &point, double t);
-
-// A bound of how fast the wall's surface moves anywhere: its translation and oscillation and,
-// for the shapes that rotation moves (rectangle, triangle), their farthest vertex's rotation.
-double wall_speed_bound(const WallSpec &wall);
-// The same for a surface whose farthest point from the spin axis is spin_reach away (a mesh).
-double wall_speed_bound(const WallSpec &wall, double spin_reach);
-
-// Where a rigid set of walls (an STL mesh) is at time t: its frame at time 0 turned by
-// ang_speed t about orient through its origin (the pivot), and the pivot moved as wall_at
-// moves a wall's origin. Points and directions between that frame and the deck's now; with no
-// spin, a shift only (the same arithmetic as without a pose).
-struct WallPose {
-  Vec3 pivot0, pivot, axis{0.0, 0.0, 1.0};
-  double angle = 0.0;
-  Vec3 to_body(const Vec3 &x) const
-  {
-    return angle == 0.0 ? x - (pivot - pivot0) : pivot0 + rotate_about(x - pivot, axis, -angle);
-  }
-  Vec3 from_body(const Vec3 &x0) const
-  {
-    return angle == 0.0 ? x0 + (pivot - pivot0) : pivot + rotate_about(x0 - pivot0, axis, angle);
-  }
-  Vec3 turn(const Vec3 &direction) const
-  {
-    return angle == 0.0 ? direction : rotate_about(direction, axis, angle);
-  }
-};
-WallPose wall_pose_at(const WallSpec &wall, double t);
-
-// The wall's spin vector.
-inline Vec3 wall_spin(const WallSpec &wall) { return wall.motion.ang_speed * wall.geometry.orient; }
 
 }    // namespace pkddem
 

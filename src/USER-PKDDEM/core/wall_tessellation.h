@@ -16,7 +16,7 @@
 #define PKDDEM_CORE_WALL_TESSELLATION_H
 
 #include "mesh_surface.h"
-#include "wall_spec.h"
+#include "wall_motion.h"
 
 #include <array>
 #include <string>
