@@ -26,7 +26,7 @@ double wall_speed_bound(const WallSpec &wall, double spin_reach);
 // moves a wall's origin. Points and directions between that frame and the deck's now; with no
 // spin, a shift only (the same arithmetic as without a pose).
 struct WallPose {
-  Vec3 pivot0, pivot, axis{0.0, 0.0, 1.0};
+  Vec3 pivot0{}, pivot{}, axis{0.0, 0.0, 1.0};
   double angle = 0.0;
   Vec3 to_body(const Vec3 &x) const
   {
