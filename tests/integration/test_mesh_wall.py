@@ -388,12 +388,11 @@ def case_spinning_mesh_is_the_spinning_rectangle():
              "mesh": f"stl {mesh_path} origin {corner[0]} {corner[1]} 0 {motion}",
              "mesh_still": f"stl {mesh_path} origin {corner[0]} {corner[1]} 0 velocity 0.02 0 0"}
     runs = {}
-    duration = 0.6
+    duration = 0.36    # it falls off at about 0.2 s and is still in the box at the end
     for kind, wall in walls.items():
-        vtk = f" vtk 4000 {kind}.*.vtk" if kind != "mesh_still" else ""
+        vtk = f" vtk 2000 {kind}.*.vtk" if kind != "mesh_still" else ""
         runs[kind] = wp.one_sphere(f"mesh_spin_{kind}", wall + vtk, (0.02, 0.0, 1.05 * R),
-                                   gravity=(0, 0, -1), mus=0.5, duration=duration, every=20,
-                                   box=2.5)
+                                   gravity=(0, 0, -1), mus=0.5, duration=duration, every=20)
     a, b, c = runs["rectangle"], runs["mesh"], runs["mesh_still"]
     diff = float(np.max(np.abs(a["x"] - b["x"])))
     moved = float(np.max(np.hypot(a["x"][:, 0] - 0.02, a["x"][:, 1])))
