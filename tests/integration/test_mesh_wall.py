@@ -24,12 +24,18 @@ HALF = 0.05    # the meshes span [-HALF, HALF]^2 in z = 0
 def grid_stl(n, name):
     """An n x n grid of squares over [-HALF, HALF]^2, each split along its (-,-)-(+,+) diagonal
     (inner vertices shared by 6 facets), as an ASCII STL file; returns its path."""
-    h = 2 * HALF / n
+    return rectangle_stl(n, n, (-HALF, -HALF), (HALF, HALF), name)
+
+
+def rectangle_stl(nx, ny, lo, hi, name):
+    """A grid of nx x ny rectangles over [lo, hi] in z = 0, each split along its (-,-)-(+,+)
+    diagonal, as an ASCII STL file; returns its path."""
+    hx, hy = (hi[0] - lo[0]) / nx, (hi[1] - lo[1]) / ny
     out = [f"solid {name}"]
-    for i in range(n):
-        for j in range(n):
-            x0, y0 = -HALF + i * h, -HALF + j * h
-            a, b, c, d = (x0, y0), (x0 + h, y0), (x0 + h, y0 + h), (x0, y0 + h)
+    for i in range(nx):
+        for j in range(ny):
+            x0, y0 = lo[0] + i * hx, lo[1] + j * hy
+            a, b, c, d = (x0, y0), (x0 + hx, y0), (x0 + hx, y0 + hy), (x0, y0 + hy)
             for tri in ((a, b, c), (a, c, d)):
                 out += ["facet normal 0 0 1", "outer loop"]
                 out += [f"vertex {p[0]:.17g} {p[1]:.17g} 0" for p in tri]
@@ -355,24 +361,6 @@ def case_too_many_contacts_fails():
     return "ERROR: " + next(line for line in text.splitlines() if "more than the" in line)[:160]
 
 
-def rectangle_stl(nx, ny, lx, ly, name):
-    """A grid of nx x ny squares over [0, lx] x [0, ly] in z = 0, a corner at the file's origin,
-    each split along a diagonal, as an ASCII STL file; returns its path."""
-    out = [f"solid {name}"]
-    for i in range(nx):
-        for j in range(ny):
-            x0, x1, y0, y1 = lx * i / nx, lx * (i + 1) / nx, ly * j / ny, ly * (j + 1) / ny
-            for tri in (((x0, y0), (x1, y0), (x1, y1)), ((x0, y0), (x1, y1), (x0, y1))):
-                out += ["facet normal 0 0 1", "outer loop"]
-                out += [f"vertex {p[0]:.17g} {p[1]:.17g} 0" for p in tri]
-                out += ["endloop", "endfacet"]
-    out.append(f"endsolid {name}")
-    MESH_DIR.mkdir(parents=True, exist_ok=True)
-    path = MESH_DIR / f"{name}.stl"
-    path.write_text("\n".join(out) + "\n")
-    return path
-
-
 def case_spinning_mesh_is_the_spinning_rectangle():
     """A flat rectangle of 32 facets spinning (ang-speed 3 rad/s about z through its corner, and
     drifting at 2 cm/s) under a sphere that lands on it: the sphere is dragged round with it by
@@ -382,7 +370,7 @@ def case_spinning_mesh_is_the_spinning_rectangle():
     spin. The mesh's VTK frames hold its corners where the rectangle's are."""
     lx, ly, corner = 0.08, 0.04, (-0.04, -0.02)
     motion = "ang-speed 3 velocity 0.02 0 0"
-    mesh_path = rectangle_stl(8, 2, lx, ly, "spin_rect")
+    mesh_path = rectangle_stl(8, 2, (0, 0), (lx, ly), "spin_rect")
     walls = {"rectangle": (f"rectangle origin {corner[0]} {corner[1]} 0 vertex1 {lx} 0 0 "
                            f"vertex2 0 {ly} 0 {motion}"),
              "mesh": f"stl {mesh_path} origin {corner[0]} {corner[1]} 0 {motion}",
@@ -422,7 +410,7 @@ def case_spinning_mesh_is_the_spinning_rectangle():
 def case_spinning_mesh_refused_by_hsdem():
     """fix hsdem sees a mesh's facets as triangle walls of their own: a spinning mesh in its
     walls keyword is an ERROR naming the fix and the ang-speed, not a silent wrong spin."""
-    path = rectangle_stl(1, 1, 0.08, 0.04, "spin_rect_hard")
+    path = rectangle_stl(1, 1, (0, 0), (0.08, 0.04), "spin_rect_hard")
     deck = (f"units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
             f"region box block -0.2 0.2 -0.2 0.2 -0.2 0.2\ncreate_box 1 box\n"
             f"create_atoms 1 single 0 0 0.05\nset atom 1 diameter 0.02 density 2500\n"
