@@ -81,8 +81,9 @@ build_plugin() {
 # unsupported-option cases need fix_modify's newer message naming the keyword; 29 Sep 2021
 # says "Illegal fix_modify command").
 CORE_TESTS=(test_single test_collision test_conservation test_friction test_wall_physics
-            test_gravity test_hsdem test_parallel_restart test_wall_parallel_input test_bad_input
-            test_citations)
+            test_gravity test_hsdem_collisions test_hsdem_merges test_hsdem_gas test_hsdem_walls
+            test_hsdem_overlap test_hsdem_bad_input test_parallel_restart test_wall_parallel_input
+            test_bad_input test_citations)
 run_tests() {
   phase_start "integration tests with $SITE/lammps-build/lmp"
   local py="$ROOT/.venv/bin/python"
