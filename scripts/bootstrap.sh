@@ -30,7 +30,7 @@ install_debian_packages() {
 phase_apt() {
   install_debian_packages cmake g++ ninja-build libgtest-dev python3-venv
   # LIGGGHTS 3.8 and its Open MPI, for pkddem-liggghts: without them the LAMMPS plugin still
-  # builds, and ctest shows tests/integration/test_liggghts.py as skipped (failed where CI=true or
+  # builds, and ctest shows tests/integration/test_liggghts_*.py as skipped (failed where CI=true or
   # PKDDEM_REQUIRE_LIGGGHTS=1: there LIGGGHTS is promised)
   install_debian_packages liggghts libliggghts-dev libopenmpi-dev ||
     echo "pkddem: WARNING: could not install liggghts, libliggghts-dev, libopenmpi-dev:" \

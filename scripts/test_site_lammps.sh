@@ -77,7 +77,7 @@ build_plugin() {
 # gravity), test_guards (fix pour without fix gravity), test_stock_agreement (pair granular's
 # newer damping models), test_hopper, test_sampler, test_rubblepile (the examples' studies),
 # test_visualize (runs the examples), test_python_module (the wheel's Python module),
-# test_liggghts (LIGGGHTS), test_hsdem_rebound (REBOUND, from the venv), test_docs (its
+# test_liggghts_* (LIGGGHTS), test_hsdem_rebound (REBOUND, from the venv), test_docs (its
 # unsupported-option cases need fix_modify's newer message naming the keyword; 29 Sep 2021
 # says "Illegal fix_modify command").
 CORE_TESTS=(test_single test_collision test_conservation test_friction test_wall_physics

@@ -15,7 +15,7 @@ Timed, 1 MPI rank, the configurations interleaved, best of --repeats (3):
 The coefficients are in.bed's: kn 100 N/m, kt 2/7 kn, en = et = 0.8, mus 0.5, mur = mut 0.05;
 C_n = 2 zeta_n sqrt(kn m_eff), C_t = 2 zeta_t sqrt(kt m_eff) with m_eff of two beads of the mean
 diameter (in.bed's Cn, Ct; gran/hooke/history takes gamma = C / m_eff), given to LIGGGHTS's stock
-pair as gamman_abs / gammat_abs (absolute_damping on), as tests/integration/test_liggghts.py
+pair as gamman_abs / gammat_abs (absolute_damping on), as tests/integration/test_liggghts_ssdem.py
 does. The floor of every LIGGGHTS run whose row does not say wall/pkd is LIGGGHTS's stock
 `fix wall/gran model hooke/stiffness tangential history primitive type 1 zplane 0.0` (LIGGGHTS
 accepts it beside pair ssdem), with mass-scaled dashpots gamman = C_n/m_eff, gammat = C_t/m_eff
@@ -50,7 +50,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "integration"))
 import pkdtest  # noqa: E402
-import test_liggghts as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
+import liggghts_engine as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchlib import cpu_name, run_on_own_core, run_timed  # noqa: E402

@@ -52,7 +52,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "integration"))
 import pkdtest  # noqa: E402
-import test_liggghts as tl  # noqa: E402  (Open MPI environment, the decks' heads)
+import liggghts_engine as tl  # noqa: E402  (Open MPI environment, the decks' heads)
 
 sys.path.insert(0, str(ROOT / "bench"))
 from benchlib import (best_and_median, cpu_name, git_commit, loop_breakdown,  # noqa: E402

@@ -12,7 +12,7 @@ HOPPER = pkdtest.ROOT / "examples" / "hopper"
 
 
 def hopper_follows_beverloo():
-    # a folder of its own: test_liggghts's hopper and copies of the example use WORK/hopper
+    # a folder of its own: test_liggghts_hopper's hopper and copies of the example use WORK/hopper
     work = pkdtest.WORK / "hopper_beverloo"
     # in a session of its own, so that a timeout also ends its mpirun and the ranks
     proc = subprocess.Popen([str(pkdtest.ROOT / ".venv" / "bin" / "python"),
