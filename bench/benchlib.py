@@ -24,6 +24,18 @@ def cpu_name():
     return "unknown CPU"
 
 
+def cpu_flags():
+    """The instruction-set flags of /proc/cpuinfo's first CPU (avx2, avx512f, ...), as a set."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("flags"):
+                    return set(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    return set()
+
+
 def run_on_own_core(run, min_cpu, describe, tries=3):
     """Calls run() (a timed benchmark run whose result has "cpu", its CPU use in percent of its
     wall time) until one had its core to itself (cpu >= min_cpu), at most `tries` times, printing
@@ -109,6 +121,16 @@ def git_commit(root):
                               capture_output=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def git_commit_marked(root, outputs=("bench/results",)):
+    """git_commit(root), with "+dirty" where tracked files differ from that commit (the results
+    folders in `outputs` aside: a benchmark rewrites its own tables there)."""
+    commit = git_commit(root)
+    cmd = ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--", "."]
+    cmd += [f":(exclude){path}" for path in outputs]
+    out = subprocess.run(cmd, capture_output=True, text=True).stdout
+    return commit + ("+dirty" if out.strip() else "")
 
 
 def plugin_snapshot(root, snap_dir, plugin="pkddemplugin.so"):
