@@ -162,3 +162,50 @@ TEST(HsdemCandidates, EmptyInputGivesNoPairs)
   EXPECT_TRUE(grid_pairs(b, 0, 0.1).empty());    // no queried bodies
   EXPECT_TRUE(grid_pairs({b[0]}, 1, 0.1).empty());
 }
+
+// HsdemGrid::visit_box (HsdemDrift's search of a grown body) against every point: it visits
+// each binned point whose coordinates all lie within reach of the query's, once, and never a
+// skipped one; queries inside the points' extent, beyond it, and reaches from under a cell to
+// past the whole extent.
+TEST(HsdemCandidates, GridBoxQueryVisitsEveryPointInTheBox)
+{
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> at(0.0, 3.0), beyond(-1.0, 4.0), reach_of(0.0, 1.0);
+  std::vector<Vec3> points;
+  std::vector<char> skip;
+  for (int k = 0; k < 2000; k++) {
+    points.push_back({at(rng), at(rng), at(rng)});
+    skip.push_back(k % 5 == 0);
+  }
+  HsdemGrid grid;
+  grid.build(points, 0.25, &skip);
+  long in_boxes = 0;
+  for (int q = 0; q < 300; q++) {
+    const Vec3 x{beyond(rng), beyond(rng), beyond(rng)};
+    const double reach = q % 50 == 0 ? 5.0 : 0.6 * reach_of(rng);
+    std::vector<int> visits(points.size(), 0);
+    grid.visit_box(x, reach, [&](int p) { ++visits[p]; });
+    for (std::size_t p = 0; p < points.size(); p++) {
+      const Vec3 d = points[p] - x;
+      const bool in_box =
+          std::fabs(d.x) <= reach && std::fabs(d.y) <= reach && std::fabs(d.z) <= reach;
+      if (skip[p]) {
+        ASSERT_EQ(visits[p], 0) << "skipped point " << p;
+      } else {
+        ASSERT_LE(visits[p], 1) << "point " << p << " visited twice";
+        if (in_box) {
+          ASSERT_EQ(visits[p], 1) << "query " << q << " missed point " << p;
+          ++in_boxes;
+        }
+      }
+    }
+  }
+  EXPECT_GT(in_boxes, 10000);
+  // nothing binned: nothing visited
+  const std::vector<char> all_skipped(points.size(), 1);
+  HsdemGrid none;
+  none.build(points, 0.25, &all_skipped);
+  int visited = 0;
+  none.visit_box({1, 1, 1}, 10.0, [&](int) { ++visited; });
+  EXPECT_EQ(visited, 0);
+}

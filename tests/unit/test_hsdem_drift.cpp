@@ -1,10 +1,12 @@
 #include "core/hsdem_drift.h"
+#include "core/hsdem_candidates.h"
 #include "hsdem_test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -274,6 +276,78 @@ TEST(HsdemDrift, BodyGrownOnAnotherRankIsSearchedAgain)
   EXPECT_NEAR(ev.t, 0.5, 1e-14);
   EXPECT_EQ(std::min(ev.i, ev.j), 0);
   EXPECT_EQ(std::max(ev.i, ev.j), 2);
+}
+
+// The growth search against every body: after set_body makes k larger at time t, k's
+// candidates are the ones it had and every live body p with |x_p(t) - x_k| < R_k + r_p + margin
+// (x_p(t) computed as the drift computes it), and each such p has k among its own. Growths at
+// several times (the grid is built at the first, later ones find bodies that moved since),
+// larger each time (the search's reach grows with the largest radius), bodies killed before
+// and after the grid is built, and grown bodies placed beyond the other bodies' extent.
+TEST(HsdemDrift, GrowthSearchFindsWhatABruteForceSearchFinds)
+{
+  const double margin = 0.05, dt = 1.0, side = 1.5;
+  std::mt19937_64 rng(17);
+  auto u = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1p-53; };    // [0, 1)
+  std::vector<HardSphere> b;
+  for (int k = 0; k < 1000; ++k) {
+    // at most 0.9 margin / 2 in the drift, as the margin requires
+    const Vec3 v{u() - 0.5, u() - 0.5, u() - 0.5};
+    b.push_back(sphere({side * u(), side * u(), side * u()}, 0.03 + 0.02 * u(), 1.0,
+                       (0.9 * 0.5 * margin / dt / std::sqrt(0.75)) * v));
+  }
+  const int n = static_cast<int>(b.size());
+  std::vector<std::pair<int, int>> pairs;
+  hsdem_candidate_pairs(b, n, margin, pairs);
+  HsdemDrift::Options o;
+  o.candidate_margin = margin;
+  o.overlap = kHsdemOverlapIgnore;    // (placed at random, some overlap)
+  HsdemDrift d(o);
+  ASSERT_TRUE(d.begin(dt, b, tags_of(n), {}, pairs, nullptr, 0.0));
+  for (int k = 0; k < n; k += 7) d.kill_body(k);    // dead before the grid is built
+
+  struct Growth {
+    int k;
+    double t, r;
+    Vec3 x;
+  };
+  const std::vector<Growth> growths = {
+      {1, 0.1, 0.1, {0.75, 0.75, 0.75}},        {2, 0.3, 0.2, {0.1, 1.4, 0.5}},
+      {3, 0.35, 0.25, {-0.2, 0.75, 0.75}},      // beyond the extent, reaching into it
+      {4, 0.5, 0.3, {side + 0.25, side + 0.1, 1.0}},
+      {5, 0.7, 0.45, {1.0, 0.4, 0.8}},          {6, 0.9, 0.2, {5.0, 5.0, 5.0}}};    // none near
+  long found = 0;
+  for (const Growth &g : growths) {
+    const std::vector<int> before = d.candidates(g.k);
+    HardSphere s = d.body(g.k);
+    s.x = g.x;
+    s.r = g.r;
+    d.set_body(g.k, s, g.t);
+    std::vector<int> expected = before;
+    for (int p = 0; p < n; ++p) {
+      if (p == g.k || d.dead()[p]) continue;
+      const HardSphere &q = d.body(p);
+      const Vec3 at = q.x + (g.t - d.body_time(p)) * q.v;
+      const double reach = g.r + q.r + margin;
+      if (norm2(at - g.x) < reach * reach) expected.push_back(p);
+    }
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    std::vector<int> got = d.candidates(g.k);
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected) << "body " << g.k << " grown to " << g.r << " at t = " << g.t;
+    EXPECT_EQ(std::adjacent_find(got.begin(), got.end()), got.end()) << "listed twice";
+    for (int p : got) {
+      const auto &theirs = d.candidates(p);
+      EXPECT_NE(std::find(theirs.begin(), theirs.end(), g.k), theirs.end()) << p;
+    }
+    found += static_cast<long>(expected.size() - before.size());
+    if (g.k == 3) {
+      for (int k = 8; k < n; k += 11) d.kill_body(k);    // dead after the grid was built
+    }
+  }
+  std::printf("the grown bodies found %ld bodies beyond their candidate pairs\n", found);
+  EXPECT_GT(found, 150);    // the grown bodies reached many bodies beyond their old pairs
 }
 
 TEST(HsdemDrift, MergeEscapeBouncesFastPairs)

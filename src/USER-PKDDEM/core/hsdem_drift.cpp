@@ -88,8 +88,7 @@ bool HsdemDrift::begin(double dt, std::vector<HardSphere> bodies, std::vector<in
   failed_ = false;
   error_.clear();
 
-  grid_.clear();
-  grid_built_ = false;
+  growth_grid_built_ = false;
   partners_.assign(n, {});
   for (const auto &p : pairs) {
     if (p.first == p.second || p.first < 0 || p.second < 0 || p.first >= n || p.second >= n)
@@ -533,24 +532,6 @@ void HsdemDrift::set_body(int k, const HardSphere &state, double t, int last_par
   predict_body(k);
 }
 
-namespace {
-
-// A grid cell's key: 21 bits of each signed cell index (cells that wrap onto one key share a
-// bucket, which only adds bodies that the distance test then drops).
-uint64_t cell_key(int64_t cx, int64_t cy, int64_t cz)
-{
-  constexpr uint64_t kMask = (uint64_t{1} << 21) - 1;
-  return ((static_cast<uint64_t>(cx) & kMask) << 42) | ((static_cast<uint64_t>(cy) & kMask) << 21) |
-         (static_cast<uint64_t>(cz) & kMask);
-}
-
-int64_t cell_of(double x, double cell)
-{
-  return static_cast<int64_t>(std::floor(x / cell));
-}
-
-}    // namespace
-
 // Body k has grown (a merge here, or one received): every live body closer than
 // R_k + r_p + candidate_margin now becomes its candidate. Both move at most margin/2 for the
 // rest of the drift, so no farther body can touch it before the drift ends.
@@ -560,42 +541,30 @@ void HsdemDrift::search_grown(int k)
   const double t = tb_[k];
   const int n = size();
   auto position = [&](int p) { return bodies_[p].x + (t - tb_[p]) * bodies_[p].v; };
-  if (!grid_built_) {
+  if (!growth_grid_built_) {
     rmax_ = 0.0;
-    for (int p = 0; p < n; ++p)
-      if (!dead_[p]) rmax_ = std::max(rmax_, bodies_[p].r);
-    grid_cell_ = 2.0 * rmax_ + 2.0 * margin;
-    if (!(grid_cell_ > 0.0)) grid_cell_ = 1.0;    // point bodies and no margin
+    std::vector<Vec3> at(n);
     for (int p = 0; p < n; ++p) {
       if (dead_[p]) continue;
-      const Vec3 x = position(p);
-      grid_[cell_key(cell_of(x.x, grid_cell_), cell_of(x.y, grid_cell_), cell_of(x.z, grid_cell_))]
-          .push_back(p);
+      rmax_ = std::max(rmax_, bodies_[p].r);
+      at[p] = position(p);
     }
-    grid_built_ = true;
+    growth_grid_.build(at, 2.0 * rmax_ + 2.0 * margin, &dead_);
+    growth_grid_built_ = true;
   }
   const HardSphere &s = bodies_[k];
   rmax_ = std::max(rmax_, s.r);
   // a body's binned position is within margin/2 of where it is now: look a margin farther
   const double look = s.r + rmax_ + 2.0 * margin;
-  const auto span = static_cast<int64_t>(std::ceil(look / grid_cell_));
-  const int64_t c[3] = {cell_of(s.x.x, grid_cell_), cell_of(s.x.y, grid_cell_),
-                        cell_of(s.x.z, grid_cell_)};
   auto &mine = partners_[k];
-  for (int64_t dx = -span; dx <= span; ++dx)
-    for (int64_t dy = -span; dy <= span; ++dy)
-      for (int64_t dz = -span; dz <= span; ++dz) {
-        const auto it = grid_.find(cell_key(c[0] + dx, c[1] + dy, c[2] + dz));
-        if (it == grid_.end()) continue;
-        for (int p : it->second) {
-          if (p == k || dead_[p]) continue;
-          const double reach = s.r + bodies_[p].r + margin;
-          if (!(norm2(position(p) - s.x) < reach * reach)) continue;
-          if (std::find(mine.begin(), mine.end(), p) != mine.end()) continue;
-          mine.push_back(p);
-          partners_[p].push_back(k);
-        }
-      }
+  growth_grid_.visit_box(s.x, look, [&](int p) {
+    if (p == k || dead_[p]) return;
+    const double reach = s.r + bodies_[p].r + margin;
+    if (!(norm2(position(p) - s.x) < reach * reach)) return;
+    if (std::find(mine.begin(), mine.end(), p) != mine.end()) return;
+    mine.push_back(p);
+    partners_[p].push_back(k);
+  });
 }
 
 void HsdemDrift::kill_body(int k)

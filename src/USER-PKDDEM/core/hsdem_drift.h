@@ -47,6 +47,7 @@
 #define PKDDEM_CORE_HSDEM_DRIFT_H
 
 #include "hard_sphere.h"
+#include "hsdem_candidates.h"
 #include "wall_motion.h"
 
 #include <cstdint>
@@ -191,6 +192,9 @@ class HsdemDrift {
   double body_time(int k) const { return tb_[k]; }
   int64_t tag(int k) const { return tags_[k]; }
   int size() const { return static_cast<int>(bodies_.size()); }
+  // The bodies k's pair events are predicted with: its candidate pairs, and those a growth
+  // added.
+  const std::vector<int> &candidates(int k) const { return partners_[k]; }
 
   // Moves every live body to dt; returns the final states. Merged-away bodies are flagged in
   // dead() (the adapter deletes those atoms); their entries are left as they were.
@@ -245,10 +249,10 @@ class HsdemDrift {
   std::vector<int> last_partner_, last_wall_;
   std::vector<std::vector<int>> partners_;
   // the growth search's grid: live bodies binned at their positions when the first body of
-  // this drift grew (built then; empty until then), cells of grid_cell_ from the origin
-  std::unordered_map<uint64_t, std::vector<int>> grid_;
-  bool grid_built_ = false;
-  double grid_cell_ = 0.0, rmax_ = 0.0;    // rmax_: the largest radius, grown ones included
+  // this drift grew (built then; empty until then)
+  HsdemGrid growth_grid_;
+  bool growth_grid_built_ = false;
+  double rmax_ = 0.0;    // the largest radius, grown ones included
   const std::vector<WallSpec> *walls_ = nullptr;
   std::unordered_set<uint64_t> ignored_pairs_, ignored_walls_;    // overlap = ignore
   std::unordered_map<uint64_t, int> pair_collisions_;
