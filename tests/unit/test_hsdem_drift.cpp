@@ -315,7 +315,7 @@ TEST(HsdemDrift, GrowthSearchFindsWhatABruteForceSearchFinds)
       {1, 0.1, 0.1, {0.75, 0.75, 0.75}},        {2, 0.3, 0.2, {0.1, 1.4, 0.5}},
       {3, 0.35, 0.25, {-0.2, 0.75, 0.75}},      // beyond the extent, reaching into it
       {4, 0.5, 0.3, {side + 0.25, side + 0.1, 1.0}},
-      {5, 0.7, 0.45, {1.0, 0.4, 0.8}},          {6, 0.9, 0.2, {5.0, 5.0, 5.0}}};    // none near
+      {5, 0.7, 0.45, {1.0, 0.4, 0.8}},          {6, 0.8, 0.2, {5.0, 5.0, 5.0}}};    // none near
   long found = 0;
   for (const Growth &g : growths) {
     const std::vector<int> before = d.candidates(g.k);
@@ -347,7 +347,22 @@ TEST(HsdemDrift, GrowthSearchFindsWhatABruteForceSearchFinds)
     }
   }
   std::printf("the grown bodies found %ld bodies beyond their candidate pairs\n", found);
-  EXPECT_GT(found, 150);    // the grown bodies reached many bodies beyond their old pairs
+  EXPECT_GT(found, 150);
+
+  // A body that grew after the grid was built sits at its new place (a merge moves it to the
+  // centre of mass), not where it was binned: body 10 grows at the corner opposite to where
+  // it was, and body 12 grows beside it there, beyond any cell near body 10's old place.
+  const Vec3 old_place = d.body(10).x;
+  auto far_side = [&](double x) { return x < 0.5 * side ? side - 0.05 : 0.05; };
+  HardSphere moved = d.body(10), beside = d.body(12);
+  moved.x = {far_side(old_place.x), far_side(old_place.y), far_side(old_place.z)};
+  moved.r = beside.r = 0.2;
+  beside.x = moved.x + Vec3{moved.x.x > 0.5 * side ? 0.35 : -0.35, 0.0, 0.0};
+  d.set_body(10, moved, 0.92);
+  d.set_body(12, beside, 0.95);
+  const auto &of_12 = d.candidates(12);
+  EXPECT_NE(std::find(of_12.begin(), of_12.end(), 10), of_12.end())
+      << "body 12 did not find body 10, which grew and moved after it was binned";    // the grown bodies reached many bodies beyond their old pairs
 }
 
 TEST(HsdemDrift, MergeEscapeBouncesFastPairs)

@@ -89,6 +89,7 @@ bool HsdemDrift::begin(double dt, std::vector<HardSphere> bodies, std::vector<in
   error_.clear();
 
   growth_grid_built_ = false;
+  grown_since_binned_.clear();
   partners_.assign(n, {});
   for (const auto &p : pairs) {
     if (p.first == p.second || p.first < 0 || p.second < 0 || p.first >= n || p.second >= n)
@@ -541,6 +542,7 @@ void HsdemDrift::search_grown(int k)
   const double t = tb_[k];
   const int n = size();
   auto position = [&](int p) { return bodies_[p].x + (t - tb_[p]) * bodies_[p].v; };
+  const bool binned_before = growth_grid_built_;
   if (!growth_grid_built_) {
     rmax_ = 0.0;
     std::vector<Vec3> at(n);
@@ -557,14 +559,19 @@ void HsdemDrift::search_grown(int k)
   // a body's binned position is within margin/2 of where it is now: look a margin farther
   const double look = s.r + rmax_ + 2.0 * margin;
   auto &mine = partners_[k];
-  growth_grid_.visit_box(s.x, look, [&](int p) {
+  auto consider = [&](int p) {
     if (p == k || dead_[p]) return;
     const double reach = s.r + bodies_[p].r + margin;
     if (!(norm2(position(p) - s.x) < reach * reach)) return;
     if (std::find(mine.begin(), mine.end(), p) != mine.end()) return;
     mine.push_back(p);
     partners_[p].push_back(k);
-  });
+  };
+  growth_grid_.visit_box(s.x, look, consider);
+  for (int p : grown_since_binned_) consider(p);
+  if (binned_before && std::find(grown_since_binned_.begin(), grown_since_binned_.end(), k) ==
+                           grown_since_binned_.end())
+    grown_since_binned_.push_back(k);
 }
 
 void HsdemDrift::kill_body(int k)

@@ -252,6 +252,9 @@ class HsdemDrift {
   // this drift grew (built then; empty until then)
   HsdemGrid growth_grid_;
   bool growth_grid_built_ = false;
+  // bodies that grew after the grid was built: they moved (a merge puts the survivor at the
+  // centre of mass) from where they are binned, so a search tests them one by one
+  std::vector<int> grown_since_binned_;
   double rmax_ = 0.0;    // the largest radius, grown ones included
   const std::vector<WallSpec> *walls_ = nullptr;
   std::unordered_set<uint64_t> ignored_pairs_, ignored_walls_;    // overlap = ignore
