@@ -24,6 +24,48 @@ static_assert(sizeof(GravityParticleRecord) % sizeof(double) == 0, "particles tr
 static_assert(std::is_trivially_copyable_v<GravityNodeRecord> &&
                   std::is_trivially_copyable_v<GravityParticleRecord>,
               "records are copied as bytes");
+
+// The conversion between a cell and its wire record, both ways. node_record: the fields of
+// cell nd the receiver's opening test reads, its centre moved by the image shift, and its
+// moments when given (nullptr: a cell only ever put on the p-list sends none); no links yet
+// (the export sets child or first).
+GravityNodeRecord node_record(const GravityNode &nd, const Vec3 &shift, const double *moments)
+{
+  GravityNodeRecord rec{};
+  rec.cell.center[0] = nd.cm[0] + shift.x;
+  rec.cell.center[1] = nd.cm[1] + shift.y;
+  rec.cell.center[2] = nd.cm[2] + shift.z;
+  rec.cell.radius = nd.bmax;
+  rec.eps_max = nd.eps_max;
+  rec.count = nd.count;
+  rec.child = rec.first = -1.0;
+  if (moments) std::memcpy(rec.cell.moments, moments, sizeof rec.cell.moments);
+  return rec;
+}
+
+// imported_node: record i of an export of nn nodes and np particles as a cell of the
+// receiver's forest, whose nodes and particles of that export start at base and pbase;
+// r_open2 for the receiver's theta. Links are checked (children after their parent,
+// particles in range): a bad one is dropped, and the node used as a cell.
+GravityNode imported_node(const GravityNodeRecord &rec, double theta, long long i, long long nn,
+                          long long np, long long base, long long pbase)
+{
+  GravityNode nd{};
+  for (int d = 0; d < 3; d++) nd.cm[d] = rec.cell.center[d];
+  nd.bmax = rec.cell.radius;
+  nd.eps_max = rec.eps_max;
+  nd.count = static_cast<int>(rec.count);
+  nd.r_open2 = gravity::opening_radius2(nd.bmax, theta);
+  const long long child = static_cast<long long>(rec.child);
+  const long long first = static_cast<long long>(rec.first);
+  const bool children = rec.child >= 0.0 && child > i && child + 1 < nn;
+  nd.left = children ? static_cast<int>(base + child) : -1;
+  nd.right = children ? nd.left + 1 : -1;
+  nd.first = rec.first >= 0.0 && nd.count >= 0 && first + nd.count <= np
+      ? static_cast<int>(pbase + first)
+      : -1;
+  return nd;
+}
 }    // namespace
 
 bool GravityTree::accepts(const GravityNode &cell, const Vec3 &shift, const double *lo,
@@ -52,17 +94,10 @@ void GravityTree::export_shifted(const Vec3 &lo, const Vec3 &hi, double target_e
     const Job job = stack.back();
     stack.pop_back();
     const GravityNode &nd = nodes_[job.node];
-    GravityNodeRecord rec{};
-    rec.cell.center[0] = nd.cm[0] + shift.x;
-    rec.cell.center[1] = nd.cm[1] + shift.y;
-    rec.cell.center[2] = nd.cm[2] + shift.z;
-    rec.cell.radius = nd.bmax;
-    rec.eps_max = nd.eps_max;
-    rec.count = nd.count;
-    rec.child = rec.first = -1.0;
+    // smaller ones only ever go on the p-list: no moments
+    GravityNodeRecord rec =
+        node_record(nd, shift, nd.count > small ? &moments_[job.node * kMultipoleSize] : nullptr);
     bool as_particles = false;
-    if (nd.count > small)    // smaller ones only ever go on the p-list
-      std::memcpy(rec.cell.moments, &moments_[job.node * kMultipoleSize], sizeof rec.cell.moments);
     if (accepts(nd, shift, blo, bhi, target_eps_max, as_particles) && !as_particles) {
       // accepted by every point of the box: a childless cell
     } else if (nd.left < 0 || nd.count <= small) {
@@ -127,20 +162,7 @@ void GravityTree::import_forest(const std::vector<const GravityExport *> &import
       if (r >= 0 && r < nn) in.roots.push_back(static_cast<int>(base + r));
     for (long long i = 0; i < nn; i++) {
       const GravityNodeRecord &rec = e->nodes[i];
-      GravityNode nd{};
-      for (int d = 0; d < 3; d++) nd.cm[d] = rec.cell.center[d];
-      nd.bmax = rec.cell.radius;
-      nd.eps_max = rec.eps_max;
-      nd.count = static_cast<int>(rec.count);
-      nd.r_open2 = gravity::opening_radius2(nd.bmax, opt_.theta);
-      const long long child = static_cast<long long>(rec.child);
-      const long long first = static_cast<long long>(rec.first);
-      const bool children = rec.child >= 0.0 && child > i && child + 1 < nn;
-      nd.left = children ? static_cast<int>(base + child) : -1;
-      nd.right = children ? nd.left + 1 : -1;
-      nd.first = rec.first >= 0.0 && nd.count >= 0 && first + nd.count <= np
-          ? static_cast<int>(pbase + first)
-          : -1;
+      const GravityNode nd = imported_node(rec, opt_.theta, i, nn, np, base, pbase);
       if (!nd.holds_particles() || nd.count > small) {    // may be used as a cell
         multipole_field(rec.cell.moments, opt_.order, field);
         gravity::float_field(field, units, &in.field_f[(base + i) * kMultipoleSize]);

@@ -20,6 +20,11 @@ namespace pkddem {
 // One node of an exported tree: what the receiver's walk needs for the same opening test as
 // the local tree (centre of mass, B_max, largest softening, particle count) and the links
 // within the export (43 doubles). Indices are stored as doubles (exact below 2^53).
+// A record of its own, not GravityNode: a fixed layout of doubles that crosses MPI, with the
+// cell's moments (a GravityNode's stay in its tree's array, keeping the walk's cells small),
+// links within the export instead of the sender's indices, and nothing the receiver does not
+// read (bounds) or works out itself (r_open2, for its own theta). gravity_essential_tree.cpp
+// converts node <-> record in one place (node_record, imported_node).
 struct GravityNodeRecord {
   GravityCellRecord cell;    // centre of mass (image shift included), B_max, moments
   double eps_max;            // largest softening of its particles
