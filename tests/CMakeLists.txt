@@ -22,6 +22,23 @@ add_executable(pkddem_unit_tests
   unit/test_mesh_surface.cpp
   unit/test_wall_tessellation.cpp)
 target_link_libraries(pkddem_unit_tests PRIVATE pkddem_core GTest::gtest_main)
+# The gravity kernels' versions side by side (simd_kernel.h: the resolver runs only the widest
+# this CPU has): the gravity tree once more per version, each kernel built as that version
+# alone, in a namespace of its own.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
+   AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  foreach(version baseline:1 x86_64_v3:3 x86_64_v4:4)
+    string(REPLACE ":" ";" version "${version}")
+    list(GET version 0 name)
+    list(GET version 1 only)
+    pkddem_add_gravity_version(pkddem_gravity_${name} "${CMAKE_SOURCE_DIR}/src" ${only}
+      pkddem_kernels_${name} unit/gravity_version_probe.cpp)
+    target_include_directories(pkddem_gravity_${name} PRIVATE unit)
+    target_link_libraries(pkddem_unit_tests PRIVATE pkddem_gravity_${name})
+  endforeach()
+  target_sources(pkddem_unit_tests PRIVATE unit/gravity_version_probe.cpp
+    unit/test_gravity_kernel_versions.cpp)
+endif()
 target_compile_definitions(pkddem_unit_tests PRIVATE
   PKDDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)

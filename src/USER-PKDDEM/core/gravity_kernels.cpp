@@ -394,7 +394,7 @@ using PpFloatKernel = void (*)(int, const FloatTargets &, double *, double *, do
                                int, const float *, const float *, const float *, const float *,
                                const float *, double, double);
 
-#if PKDDEM_MULTIVERSION
+#if PKDDEM_KERNEL_HAS_V3
 __attribute__((target("avx2,fma"))) inline double sum_lanes(__m256 v)
 {
   alignas(32) float lane[8];
@@ -473,9 +473,12 @@ __attribute__((target("avx2,fma"))) void pp_float_avx2(
   void NAME(PKDDEM_PP_FLOAT_ARGS) { pp_float_body<SOFT>(PKDDEM_PP_FLOAT_CALL); }              \
   PKDDEM_KERNEL_VERSION("arch=x86-64-v3")                                                    \
   void NAME(PKDDEM_PP_FLOAT_ARGS) { pp_float_avx2<PLUMMER>(PKDDEM_PP_FLOAT_CALL); }
+#elif PKDDEM_KERNEL_HAS_V3    // (x86-64-v3 alone: simd_kernel.h)
+#define PKDDEM_PP_FLOAT_VERSIONS(NAME, SOFT, PLUMMER)                                          \
+  PKDDEM_KERNEL void NAME(PKDDEM_PP_FLOAT_ARGS) { pp_float_avx2<PLUMMER>(PKDDEM_PP_FLOAT_CALL); }
 #else
 #define PKDDEM_PP_FLOAT_VERSIONS(NAME, SOFT, PLUMMER)                                          \
-  void NAME(PKDDEM_PP_FLOAT_ARGS) { pp_float_body<SOFT>(PKDDEM_PP_FLOAT_CALL); }
+  PKDDEM_KERNEL void NAME(PKDDEM_PP_FLOAT_ARGS) { pp_float_body<SOFT>(PKDDEM_PP_FLOAT_CALL); }
 #endif
 PKDDEM_PP_FLOAT_VERSIONS(pp_float_newton, FloatSoftening::none, false)
 PKDDEM_PP_FLOAT_VERSIONS(pp_float_plummer, FloatSoftening::plummer, true)

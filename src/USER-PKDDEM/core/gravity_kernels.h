@@ -11,6 +11,8 @@
 //
 // Instruction sets: the kernels are built for x86-64-v4, x86-64-v3 and the baseline by GCC's
 // function multiversioning, the version picked when the library is loaded (simd_kernel.h).
+// The unit tests also run each version alone against the baseline
+// (test_gravity_kernel_versions.cpp): the loader runs only the widest this CPU has.
 #ifndef PKDDEM_CORE_GRAVITY_KERNELS_H
 #define PKDDEM_CORE_GRAVITY_KERNELS_H
 
