@@ -445,7 +445,7 @@ void FixWallPkd::contacts(bool advance)
       pkddem::WallContact touch;
       const Vec3 centre = Vec3::load(x[i]);
       if (!pkddem::wall_contact(now, centre, radius[i], touch)) {
-        std::fill(slot, slot + SsdemHistory::size, 0.0);
+        SsdemHistory::clear(slot);
         continue;
       }
       if (touch.overlap > fatal * radius[i])

@@ -79,10 +79,10 @@ struct SsdemBatch {
   // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
   // contact the one it starts with
   alignas(64) double sqrt_mu_in[kCapacity];
-  // out: the history advanced (variants with history), the force on first (on second:
-  // -force), the torques, the overlap and the elastic energy
-  alignas(64) double spring[3][kCapacity], normal[3][kCapacity];
-  alignas(64) double age[kCapacity], sqrt_reduced_mass[kCapacity], slipping[kCapacity];
+  // out: the history advanced (variants with history: lane k's values, packed, are
+  // history_lanes[0 .. SsdemHistory::size)[k]), the force on first (on second: -force), the
+  // torques, the overlap and the elastic energy
+  alignas(64) double history_lanes[SsdemHistory::size][kCapacity];
   alignas(64) double force[3][kCapacity], torque_first[3][kCapacity], torque_second[3][kCapacity];
   alignas(64) double overlap[kCapacity], energy[kCapacity];
 
@@ -104,22 +104,14 @@ struct SsdemBatch {
     set(size, rho_12, i1, i2, second_p, param_index, history_slot);
     return size++;
   }
-  void set_history(int k, const SsdemHistory &h)
+  PKDDEM_HOT_INLINE void set_history(int k, const SsdemHistory &h)
   {
-    set_lane(spring, k, h.spring);
-    set_lane(normal, k, h.normal);
-    age[k] = h.age;
-    sqrt_reduced_mass[k] = h.sqrt_reduced_mass;
-    slipping[k] = h.slipping;
+    h.write([this, k](int i) -> double & { return history_lanes[i][k]; });
   }
   SsdemHistory history(int k) const
   {
     SsdemHistory h;
-    h.spring = lane(spring, k);
-    h.normal = lane(normal, k);
-    h.age = age[k];
-    h.sqrt_reduced_mass = sqrt_reduced_mass[k];
-    h.slipping = slipping[k];
+    h.read([this, k](int i) -> const double & { return history_lanes[i][k]; });
     return h;
   }
   Vec3 force_on_first(int k) const { return lane(force, k); }

@@ -6,9 +6,21 @@
 #include "vec3.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <tuple>
+#include <type_traits>
+#include <utility>
 
 namespace pkddem {
+
+// Always inlined into its contact loop: called out of line, its results would go through
+// memory and back (a store-forwarding stall per contact).
+#if defined(__GNUC__)
+#define PKDDEM_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define PKDDEM_HOT_INLINE inline
+#endif
 
 // Damping ratio zeta of a linear spring-dashpot whose restitution is e: C = 2 zeta sqrt(k mu).
 inline double damping_ratio(double e)
@@ -35,8 +47,14 @@ struct SsdemSphere {
   double radius = 0.0, mass = 0.0;
 };
 
-// Per-contact memory. normal == 0 means "no contact yet": the state of a fresh slot.
-struct SsdemHistory {
+/* ----------------------------------------------------------------------
+   a contact's memory: its values, declared once (kSsdemHistoryValues), and what is made
+   from them (SsdemHistory's size, pack and unpack, the block loop's lanes, a fresh slot)
+------------------------------------------------------------------------- */
+
+// The values a contact keeps from step to step, one member each (a double or a Vec3). A fresh
+// slot holds zeros: normal == 0 means "no contact yet".
+struct SsdemHistoryValues {
   Vec3 spring{};    // tangential spring S, in the tangent plane of `normal`
   Vec3 normal{};    // unit normal at the last update
   double age = 0.0;    // time in contact
@@ -44,29 +62,118 @@ struct SsdemHistory {
   // 1 if the last update slid (its force sat on the Coulomb limit along S): an evaluation that
   // does not advance the history (a run's setup, single()) then repeats that force
   double slipping = 0.0;
-  static constexpr int size = 9;    // number of doubles, for packing
+};
+
+// Which part of the law keeps a value up to date: the law itself for every variant with a
+// history (ssdem_law, ssdem_contact.h: what several terms read), or one term (ssdem_terms.h).
+enum class SsdemHistoryKeeper { Law, Tangential };
+
+// One value of the history: its name, its member (whose type gives its width in doubles) and
+// its keeper.
+template <class T> struct SsdemHistoryValue {
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, Vec3>,
+                "a history value is a double or a Vec3");
+  static constexpr int width = std::is_same_v<T, Vec3> ? 3 : 1;
+  const char *name;
+  T SsdemHistoryValues::*member;
+  SsdemHistoryKeeper keeper;
+};
+
+template <class T>
+constexpr SsdemHistoryValue<T> ssdem_history_value(const char *name, T SsdemHistoryValues::*member,
+                                                   SsdemHistoryKeeper keeper)
+{
+  return {name, member, keeper};
+}
+
+// The history's values in the order they are packed: the order restart files and fix
+// wall/pkd's per-atom records hold them, which old files keep. A new value goes at the end
+// (and the records' readers need a format for the shorter, older records).
+inline constexpr auto kSsdemHistoryValues = std::make_tuple(
+    ssdem_history_value("spring", &SsdemHistoryValues::spring, SsdemHistoryKeeper::Tangential),
+    ssdem_history_value("normal", &SsdemHistoryValues::normal, SsdemHistoryKeeper::Law),
+    ssdem_history_value("age", &SsdemHistoryValues::age, SsdemHistoryKeeper::Law),
+    ssdem_history_value("sqrt_reduced_mass", &SsdemHistoryValues::sqrt_reduced_mass,
+                        SsdemHistoryKeeper::Law),
+    ssdem_history_value("slipping", &SsdemHistoryValues::slipping,
+                        SsdemHistoryKeeper::Tangential));
+
+namespace ssdem_history_detail {
+using Table = std::remove_const_t<decltype(kSsdemHistoryValues)>;
+constexpr std::size_t kCount = std::tuple_size_v<Table>;
+// where value I starts among the packed doubles
+template <std::size_t I> constexpr int offset()
+{
+  if constexpr (I == 0)
+    return 0;
+  else
+    return offset<I - 1>() + std::tuple_element_t<I - 1, Table>::width;
+}
+template <class F, std::size_t... I>
+PKDDEM_HOT_INLINE void each(F &f, std::index_sequence<I...>)
+{
+  (f(std::get<I>(kSsdemHistoryValues), offset<I>()), ...);
+}
+}    // namespace ssdem_history_detail
+
+// Calls f(value, at) for every value of the history, in order: its entry in
+// kSsdemHistoryValues and where it starts among the packed doubles.
+template <class F> PKDDEM_HOT_INLINE void ssdem_history_each(F &&f)
+{
+  ssdem_history_detail::each(f, std::make_index_sequence<ssdem_history_detail::kCount>());
+}
+
+// A contact's memory, as its values (SsdemHistoryValues) and their packed form: `size`
+// doubles, in the order of kSsdemHistoryValues.
+struct SsdemHistory : SsdemHistoryValues {
+  static constexpr int size = ssdem_history_detail::offset<ssdem_history_detail::kCount>();
+
+  // Writes the values to, or reads them from, the doubles slot(0) ... slot(size - 1) (slot
+  // returns a reference to each): packed at a pointer, or a lane of the block loop's arrays.
+  template <class Slot> PKDDEM_HOT_INLINE void write(Slot slot) const
+  {
+    ssdem_history_each([&](const auto &value, int at) { put(this->*value.member, slot, at); });
+  }
+  template <class Slot> PKDDEM_HOT_INLINE void read(Slot slot)
+  {
+    ssdem_history_each([&](const auto &value, int at) { get(this->*value.member, slot, at); });
+  }
 
   void pack(double *buf) const
   {
-    spring.store(buf);
-    normal.store(buf + 3);
-    buf[6] = age;
-    buf[7] = sqrt_reduced_mass;
-    buf[8] = slipping;
+    write([buf](int i) -> double & { return buf[i]; });
   }
   // the values at buf[at], ... (indexed, not through a pointer to them: the form a vectorised
   // loop over contacts, ssdem_batch.cpp, turns into gathers)
-  static SsdemHistory unpack(const double *buf, int at = 0)
+  static PKDDEM_HOT_INLINE SsdemHistory unpack(const double *buf, int at = 0)
   {
     SsdemHistory h;
-    h.spring = {buf[at], buf[at + 1], buf[at + 2]};
-    h.normal = {buf[at + 3], buf[at + 4], buf[at + 5]};
-    h.age = buf[at + 6];
-    h.sqrt_reduced_mass = buf[at + 7];
-    h.slipping = buf[at + 8];
+    h.read([buf, at](int i) -> const double & { return buf[at + i]; });
     return h;
   }
+  // a fresh slot's values, packed at buf
+  static void clear(double *buf) { SsdemHistory().pack(buf); }
   bool in_contact() const { return !is_zero(normal); }
+
+ private:
+  template <class Slot> static PKDDEM_HOT_INLINE void put(double v, Slot &slot, int at)
+  {
+    slot(at) = v;
+  }
+  template <class Slot> static PKDDEM_HOT_INLINE void put(const Vec3 &v, Slot &slot, int at)
+  {
+    slot(at) = v.x;
+    slot(at + 1) = v.y;
+    slot(at + 2) = v.z;
+  }
+  template <class Slot> static PKDDEM_HOT_INLINE void get(double &v, Slot &slot, int at)
+  {
+    v = slot(at);
+  }
+  template <class Slot> static PKDDEM_HOT_INLINE void get(Vec3 &v, Slot &slot, int at)
+  {
+    v = {slot(at), slot(at + 1), slot(at + 2)};
+  }
 };
 
 // Written whole by an evaluation that returns true, and uninitialised before: a contact loop
@@ -79,14 +186,6 @@ struct SsdemContact {
   double overlap;
   double energy;           // elastic energy stored in the springs
 };
-
-// Always inlined into its contact loop: called out of line, its results would go through
-// memory and back (a store-forwarding stall per contact).
-#if defined(__GNUC__)
-#define PKDDEM_HOT_INLINE inline __attribute__((always_inline))
-#else
-#define PKDDEM_HOT_INLINE inline
-#endif
 
 // A contact as the force law sees it, whatever the two bodies are (two spheres, or a sphere and
 // a wall). "p" is the sphere whose frame keeps the history; the other body is "n". Filled only
