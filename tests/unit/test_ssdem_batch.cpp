@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -477,4 +478,76 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
     }
   }
   EXPECT_TRUE(use_ssdem_batch_build(initial));
+}
+
+// The packed history (core/ssdem_types.h, kSsdemHistoryValues) is the layout that restart files
+// and fix wall/pkd's per-atom records hold, written by earlier builds: spring, normal, age,
+// sqrt_reduced_mass, slipping. A round trip through one build would not see two values swap.
+static SsdemHistory numbered_history()    // value i of the packed form is i + 1
+{
+  SsdemHistory h;
+  h.spring = {1.0, 2.0, 3.0};
+  h.normal = {4.0, 5.0, 6.0};
+  h.age = 7.0;
+  h.sqrt_reduced_mass = 8.0;
+  h.slipping = 9.0;
+  return h;
+}
+
+TEST(SsdemHistory, PacksInTheOrderOfRestartFiles)
+{
+  ASSERT_EQ(SsdemHistory::size, 9);
+  double packed[SsdemHistory::size];
+  numbered_history().pack(packed);
+  for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(packed[i], i + 1.0) << "value " << i;
+  // and back, from the start of a buffer and from an index into one (a mesh slot's)
+  double record[2 + SsdemHistory::size] = {-1.0, -2.0};
+  std::copy(packed, packed + SsdemHistory::size, record + 2);
+  for (const SsdemHistory &h : {SsdemHistory::unpack(packed), SsdemHistory::unpack(record, 2)}) {
+    double again[SsdemHistory::size];
+    h.pack(again);
+    for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(again[i], i + 1.0) << "value " << i;
+    EXPECT_EQ(h.age, 7.0);
+    EXPECT_EQ(h.slipping, 9.0);
+  }
+}
+
+// The block loop reads the slots (SsdemHistory in memory) as flat doubles in the packed order.
+TEST(SsdemHistory, LiesInMemoryAsPacked)
+{
+  const SsdemHistory h = numbered_history();
+  const char *base = reinterpret_cast<const char *>(&h);
+  ssdem_history_each([&](auto i) {
+    const auto &value = ssdem_history_value_at<i>;
+    EXPECT_EQ(reinterpret_cast<const char *>(&(h.*value.member)) - base,
+              static_cast<std::ptrdiff_t>(ssdem_history_offset<i> * sizeof(double)))
+        << value.name;
+  });
+  const double *flat = reinterpret_cast<const double *>(&h);
+  for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(flat[i], i + 1.0) << "value " << i;
+}
+
+// A fresh slot, and a cleared record, are zeros (fix wall/pkd and the mesh slots start as zeros).
+TEST(SsdemHistory, FreshIsZeros)
+{
+  double packed[SsdemHistory::size];
+  SsdemHistory().pack(packed);
+  for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(packed[i], 0.0) << "value " << i;
+  numbered_history().pack(packed);
+  SsdemHistory::clear(packed);
+  for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(packed[i], 0.0) << "value " << i;
+  EXPECT_FALSE(SsdemHistory().in_contact());
+}
+
+// The batch's lanes hold lane k's history at history_lanes[i][k], i its place in the packed form.
+TEST(SsdemHistory, BatchLanesInPackedOrder)
+{
+  SsdemBatch batch;
+  const int k = 5;
+  batch.set_history(k, numbered_history());
+  for (int i = 0; i < SsdemHistory::size; i++)
+    EXPECT_EQ(batch.history_lanes[i][k], i + 1.0) << "value " << i;
+  double packed[SsdemHistory::size];
+  batch.history(k).pack(packed);
+  for (int i = 0; i < SsdemHistory::size; i++) EXPECT_EQ(packed[i], i + 1.0) << "value " << i;
 }

@@ -104,14 +104,14 @@ struct SsdemBatch {
     set(size, rho_12, i1, i2, second_p, param_index, history_slot);
     return size++;
   }
-  PKDDEM_HOT_INLINE void set_history(int k, const SsdemHistory &h)
+  void set_history(int k, const SsdemHistory &h)
   {
-    h.write([this, k](int i) -> double & { return history_lanes[i][k]; });
+    h.write([this, k](int i) PKDDEM_HOT_LAMBDA -> double & { return history_lanes[i][k]; });
   }
   SsdemHistory history(int k) const
   {
     SsdemHistory h;
-    h.read([this, k](int i) -> const double & { return history_lanes[i][k]; });
+    h.read([this, k](int i) PKDDEM_HOT_LAMBDA -> const double & { return history_lanes[i][k]; });
     return h;
   }
   Vec3 force_on_first(int k) const { return lane(force, k); }

@@ -15,11 +15,14 @@
 namespace pkddem {
 
 // Always inlined into its contact loop: called out of line, its results would go through
-// memory and back (a store-forwarding stall per contact).
+// memory and back (a store-forwarding stall per contact). PKDDEM_HOT_LAMBDA: the same for a
+// lambda, `[](...) PKDDEM_HOT_LAMBDA { ... }`.
 #if defined(__GNUC__)
 #define PKDDEM_HOT_INLINE inline __attribute__((always_inline))
+#define PKDDEM_HOT_LAMBDA __attribute__((always_inline))
 #else
 #define PKDDEM_HOT_INLINE inline
+#define PKDDEM_HOT_LAMBDA
 #endif
 
 // Damping ratio zeta of a linear spring-dashpot whose restitution is e: C = 2 zeta sqrt(k mu).
@@ -112,16 +115,20 @@ template <std::size_t I> constexpr int offset()
 template <class F, std::size_t... I>
 PKDDEM_HOT_INLINE void each(F &f, std::index_sequence<I...>)
 {
-  (f(std::get<I>(kSsdemHistoryValues), offset<I>()), ...);
+  (f(std::integral_constant<std::size_t, I>()), ...);
 }
 }    // namespace ssdem_history_detail
 
-// Calls f(value, at) for every value of the history, in order: its entry in
-// kSsdemHistoryValues and where it starts among the packed doubles.
+// Calls f(i) for every value of the history, in order, i a std::integral_constant: the value is
+// ssdem_history_value_at<i>, and starts at ssdem_history_offset<i> among the packed doubles.
 template <class F> PKDDEM_HOT_INLINE void ssdem_history_each(F &&f)
 {
   ssdem_history_detail::each(f, std::make_index_sequence<ssdem_history_detail::kCount>());
 }
+template <std::size_t I>
+inline constexpr auto ssdem_history_value_at = std::get<I>(kSsdemHistoryValues);
+template <std::size_t I>
+inline constexpr int ssdem_history_offset = ssdem_history_detail::offset<I>();
 
 // A contact's memory, as its values (SsdemHistoryValues) and their packed form: `size`
 // doubles, in the order of kSsdemHistoryValues.
@@ -132,23 +139,30 @@ struct SsdemHistory : SsdemHistoryValues {
   // returns a reference to each): packed at a pointer, or a lane of the block loop's arrays.
   template <class Slot> PKDDEM_HOT_INLINE void write(Slot slot) const
   {
-    ssdem_history_each([&](const auto &value, int at) { put(this->*value.member, slot, at); });
+    ssdem_history_each([&](auto i) PKDDEM_HOT_LAMBDA {
+      put(this->*ssdem_history_value_at<i>.member, slot, ssdem_history_offset<i>);
+    });
   }
   template <class Slot> PKDDEM_HOT_INLINE void read(Slot slot)
   {
-    ssdem_history_each([&](const auto &value, int at) { get(this->*value.member, slot, at); });
+    ssdem_history_each([&](auto i) PKDDEM_HOT_LAMBDA {
+      get(this->*ssdem_history_value_at<i>.member, slot, ssdem_history_offset<i>);
+    });
   }
 
   void pack(double *buf) const
   {
-    write([buf](int i) -> double & { return buf[i]; });
+    write([buf](int i) PKDDEM_HOT_LAMBDA -> double & { return buf[i]; });
   }
   // the values at buf[at], ... (indexed, not through a pointer to them: the form a vectorised
   // loop over contacts, ssdem_batch.cpp, turns into gathers)
   static PKDDEM_HOT_INLINE SsdemHistory unpack(const double *buf, int at = 0)
   {
     SsdemHistory h;
-    h.read([buf, at](int i) -> const double & { return buf[at + i]; });
+    // (the index widened first: buf[at + i] for a constant i then folds into a gather's
+    // displacement, as when written out)
+    const std::ptrdiff_t first = at;
+    h.read([buf, first](int i) PKDDEM_HOT_LAMBDA -> const double & { return buf[first + i]; });
     return h;
   }
   // a fresh slot's values, packed at buf
