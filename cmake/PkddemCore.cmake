@@ -40,9 +40,9 @@ function(pkddem_add_core target src)
   set(gather_options "")
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")    # (GCC's own options)
     list(APPEND batch_options -fno-tree-sink)
-    # GCC's generic tuning emulates gathers with scalar loads (for CPUs whose microcode makes
-    # them slow); the law reads its spheres by index, for which the gather instructions are
-    # about 10% faster on the CPUs measured (docs/bench_ssdem.md).
+    # GCC's generic tuning emulates gathers with scalar loads; the "-gather" builds use the
+    # gather instructions, faster on some CPUs (an Intel Xeon measured) and slower on others
+    # (an AMD EPYC): the dispatcher times both (docs/pair_ssdem.md).
     set(gather_options -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
   endif()
   set_source_files_properties(${core}/gravity_kernels.cpp ${core}/gravity_tree_build.cpp
@@ -50,17 +50,25 @@ function(pkddem_add_core target src)
     ${core}/gravity_ewald.cpp ${core}/local_expansion.cpp
     PROPERTIES COMPILE_OPTIONS "${vector_options}")
   set_source_files_properties(${core}/ssdem_batch.cpp PROPERTIES COMPILE_OPTIONS "${batch_options}")
-  # The batched contact law once more for each wider x86 instruction set; the dispatcher picks
-  # the widest this CPU runs.
+  # The batched contact law once more for each wider x86 instruction set, with scalar loads and
+  # with gathers; the dispatcher picks the widest set this CPU runs, and of its two builds the
+  # faster here.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-    foreach(isa x86-64-v3 x86-64-v4)
-      string(REPLACE "-" "_" isa_name ${isa})
-      add_library(${target}_batch_${isa_name} OBJECT ${core}/ssdem_batch.cpp)
-      target_include_directories(${target}_batch_${isa_name} PRIVATE "${src}/USER-PKDDEM")
-      target_compile_definitions(${target}_batch_${isa_name} PRIVATE PKDDEM_BATCH_ISA=${isa_name})
-      target_compile_options(${target}_batch_${isa_name} PRIVATE -Wall -Wextra -march=${isa} ${gather_options})
-      set_target_properties(${target}_batch_${isa_name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-      target_sources(${target} PRIVATE $<TARGET_OBJECTS:${target}_batch_${isa_name}>)
+    foreach(build x86-64-v3 x86-64-v3-gather x86-64-v4 x86-64-v4-gather)
+      string(REPLACE "-gather" "" isa ${build})
+      string(REPLACE "-" "_" build_name ${build})
+      set(options -Wall -Wextra -march=${isa})
+      set(definitions PKDDEM_BATCH_ISA=${build_name})
+      if(build MATCHES "-gather$")
+        list(APPEND options ${gather_options})
+        list(APPEND definitions PKDDEM_BATCH_GATHER=1)
+      endif()
+      add_library(${target}_batch_${build_name} OBJECT ${core}/ssdem_batch.cpp)
+      target_include_directories(${target}_batch_${build_name} PRIVATE "${src}/USER-PKDDEM")
+      target_compile_definitions(${target}_batch_${build_name} PRIVATE ${definitions})
+      target_compile_options(${target}_batch_${build_name} PRIVATE ${options})
+      set_target_properties(${target}_batch_${build_name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_sources(${target} PRIVATE $<TARGET_OBJECTS:${target}_batch_${build_name}>)
     endforeach()
     target_compile_definitions(${target} PRIVATE PKDDEM_BATCH_X86=1)
   endif()

@@ -167,14 +167,15 @@ def case_two_ranks_newton_off():
 
 
 def case_every_batch_build_gives_the_same_trajectory():
-    """The contact loop's builds (generic, x86-64-v3, x86-64-v4: docs/pair_ssdem.md) run the
-    same IEEE operations in the same order, so the whole 4000-step collapse, with every term of
-    the law, must come out bit for bit the same in each build this CPU runs (the log says which
-    ran; a build the CPU lacks is skipped)."""
+    """The contact loop's builds (generic, and x86-64-v3 and x86-64-v4 each with and without
+    gathers: docs/pair_ssdem.md) run the same IEEE operations in the same order, so the whole
+    4000-step collapse, with every term of the law, must come out bit for bit the same in each
+    build this CPU runs (the log says which ran; a build the CPU lacks is skipped)."""
     runs = {}
     saved = os.environ.get("PKDDEM_BATCH_BUILD")
     try:
-        for build in ("generic", "x86-64-v3", "x86-64-v4"):
+        for build in ("generic", "x86-64-v3", "x86-64-v3-gather", "x86-64-v4",
+                      "x86-64-v4-gather"):
             os.environ["PKDDEM_BATCH_BUILD"] = build
             frames = run_cluster(f"conservation_build_{build}")
             log = (pkdtest.WORK / f"conservation_build_{build}" / "log.lammps").read_text()

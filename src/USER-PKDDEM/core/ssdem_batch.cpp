@@ -1,13 +1,14 @@
-// pkddem: the batched contact law, compiled once per instruction set (PKDDEM_BATCH_ISA, see
-// cmake/PkddemCore.cmake) and chosen at run time. Every build runs the same IEEE operations in
-// the same order, with no fused multiply-adds: its results equal ssdem_contact's, bit for bit,
-// on every CPU.
+// pkddem: the batched contact law, compiled once per instruction set, with and without gather
+// instructions (PKDDEM_BATCH_ISA, PKDDEM_BATCH_GATHER: cmake/PkddemCore.cmake), and chosen at
+// run time. Every build runs the same IEEE operations in the same order, with no fused
+// multiply-adds: its results equal ssdem_contact's, bit for bit, on every CPU.
 #include "ssdem_batch.h"
 
 #include <type_traits>
 #include <utility>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+// (the AVX-512 scan reads the neighbors with gathers: in the builds that use them)
+#if PKDDEM_BATCH_GATHER && defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
 #define PKDDEM_SCAN_AVX512 1
 #endif
@@ -55,20 +56,35 @@ struct UniformParams {
   PKDDEM_HOT_INLINE const SsdemParams &operator()(int) const { return c; }
 };
 
+// The block loop runs on whole vectors of the widest build: lanes past b.size, up to a multiple
+// of kVectorLanes, repeat the last pair, and their results are not read (a scalar remainder
+// loop of a few lanes costs as much as a few whole vectors).
+constexpr int kVectorLanes = 8;
+static_assert(SsdemBatch::kCapacity % kVectorLanes == 0, "the batch holds whole vectors");
+
+int pad_to_vectors(SsdemBatch &b)
+{
+  const int lanes = (b.size + kVectorLanes - 1) / kVectorLanes * kVectorLanes;
+  const int last = b.size - 1;
+  for (int k = b.size; k < lanes; k++)
+    b.set(k, lane(b.rho, last), b.first[last], b.second[last], b.second_is_p[last] != 0,
+          b.param[last], b.slot[last]);
+  return lanes;
+}
+
 template <class Law, bool Update, class Params>
-void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params params_of,
+void eval_lanes(SsdemBatch &b, int lanes, const SsdemSphereArrays &arrays, const Params params_of,
                 const SsdemHistory *history, double dt)
 {
   constexpr SsdemNeeds kNeeds = SsdemLawTerms::needs<Law>();
   constexpr bool kRates = kNeeds.predicted;
   constexpr bool kHistory = kNeeds.history;
-  const int size = b.size;
   // a copy: its pointers then stay in registers, which the stores to b could not otherwise
   // be proven to leave alone
   const SsdemSphereArrays spheres = arrays;
   const double *slots = reinterpret_cast<const double *>(history);
 #pragma GCC ivdep
-  for (int k = 0; k < size; k++) {
+  for (int k = 0; k < lanes; k++) {
     const bool swap = b.second_is_p[k] != 0;
     const SsdemSphere s1 = spheres.sphere<kRates>(b.first[k]);
     const SsdemSphere s2 = spheres.sphere<kRates>(b.second[k]);
@@ -97,10 +113,10 @@ void eval_lanes(SsdemBatch &b, const SsdemSphereArrays &arrays, const Params par
 // sqrt_mu_in: the history's root of the reduced mass, or that of a contact's first step. A
 // scalar loop: vectorised, it would take the root for every lane, where only new contacts
 // (a few) need one.
-PKDDEM_SCALAR_LOOP void start_masses(SsdemBatch &b, const SsdemSphereArrays &a,
+PKDDEM_SCALAR_LOOP void start_masses(SsdemBatch &b, int lanes, const SsdemSphereArrays &a,
                                      const SsdemHistory *history)
 {
-  for (int k = 0; k < b.size; k++) {
+  for (int k = 0; k < lanes; k++) {
     const double stored = history[b.slot[k]].sqrt_reduced_mass;
     b.sqrt_mu_in[k] = stored != 0.0
         ? stored
@@ -113,15 +129,18 @@ void eval_batch(SsdemBatch &b, const SsdemSphereArrays &spheres, const SsdemPara
                 const SsdemHistory *history, double dt)
 {
   constexpr SsdemNeeds kNeeds = SsdemLawTerms::needs<Law>();
-  if constexpr (kNeeds.predicted && kNeeds.history) start_masses(b, spheres, history);
+  if (b.size == 0) return;
+  const int lanes = pad_to_vectors(b);
+  if constexpr (kNeeds.predicted && kNeeds.history) start_masses(b, lanes, spheres, history);
   bool uniform = true;
   for (int k = 1; k < b.size; k++) uniform &= b.param[k] == b.param[0];
   // (a run's setup, Update = false, is rare: one loop serves every batch)
   if (Update && uniform)
-    eval_lanes<Law, Update>(b, spheres, UniformParams{params[b.param[0]]}, history, dt);
+    eval_lanes<Law, Update>(b, lanes, spheres, UniformParams{params[b.param[0]]}, history, dt);
   else
-    eval_lanes<Law, Update>(
-        b, spheres, TableParams{reinterpret_cast<const double *>(params), b.param}, history, dt);
+    eval_lanes<Law, Update>(b, lanes, spheres,
+                            TableParams{reinterpret_cast<const double *>(params), b.param},
+                            history, dt);
 }
 
 /* ----------------------------------------------------------------------
