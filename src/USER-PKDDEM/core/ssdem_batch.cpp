@@ -7,8 +7,7 @@
 #include <type_traits>
 #include <utility>
 
-// (the AVX-512 scan reads the neighbors with gathers: in the builds that use them)
-#if PKDDEM_BATCH_GATHER && defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
 #define PKDDEM_SCAN_AVX512 1
 #endif
@@ -219,9 +218,9 @@ PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int 
 }
 
 #if PKDDEM_SCAN_AVX512
-// Eight pairs at a time: the neighbors' positions and radii gathered, the distances in one
-// vector (the same operations, in the same order, as scan_scalar), the overlapping pairs
-// compressed into the next lanes (whose arrays have room for eight more).
+// Eight pairs at a time: the neighbors' positions (neighbor_positions) and radii read, the
+// distances in one vector (the same operations, in the same order, as scan_scalar), the
+// overlapping pairs compressed into the next lanes (whose arrays have room for eight more).
 template <class Id>
 PKDDEM_HOT_INLINE __mmask8 id_below(const Id *id, __m256i j, __mmask8 live, Id mine)
 {
@@ -235,6 +234,45 @@ PKDDEM_HOT_INLINE __mmask8 id_below(const Id *id, __m256i j, __mmask8 live, Id m
     return _mm512_cmplt_epi64_mask(ids, _mm512_set1_epi64(static_cast<long long>(mine)));
   }
 }
+
+// The eight neighbors' positions x[3 j .. 3 j + 2], each of x, y, z in a vector: gathered, or
+// (in the builds without gathers, for CPUs where they are slow) loaded a particle at a time and
+// transposed.
+struct Positions {
+  __m512d x, y, z;
+};
+
+#pragma GCC diagnostic push
+// (GCC 12's insert and unpack intrinsics start from an "undefined" vector it then warns of)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+PKDDEM_HOT_INLINE Positions neighbor_positions(const double *x, __m256i j, __mmask8 live)
+{
+  const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
+#if PKDDEM_BATCH_GATHER
+  const __m512d zero = _mm512_setzero_pd();
+  return {_mm512_mask_i32gather_pd(zero, live, j3, x, 8),
+          _mm512_mask_i32gather_pd(zero, live, j3, x + 1, 8),
+          _mm512_mask_i32gather_pd(zero, live, j3, x + 2, 8)};
+#else
+  (void) live;    // (the lanes past the list read particle 0: j is 0 there)
+  alignas(32) int at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i *>(at), j3);
+  // row k: (x, y, z, 0) of neighbor k (a masked load: nothing read past particle j)
+  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, x + at[k]); };
+  // pairs of rows k, k + 4 in the halves of a vector, then unpacked and permuted
+  const __m512d a0 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(0)), row(4), 1);
+  const __m512d a1 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(1)), row(5), 1);
+  const __m512d a2 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(2)), row(6), 1);
+  const __m512d a3 = _mm512_insertf64x4(_mm512_zextpd256_pd512(row(3)), row(7), 1);
+  const __m512d xz01 = _mm512_unpacklo_pd(a0, a1), y01 = _mm512_unpackhi_pd(a0, a1);
+  const __m512d xz23 = _mm512_unpacklo_pd(a2, a3), y23 = _mm512_unpackhi_pd(a2, a3);
+  const __m512i low = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i high = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  return {_mm512_permutex2var_pd(xz01, low, xz23), _mm512_permutex2var_pd(y01, low, y23),
+          _mm512_permutex2var_pd(xz01, high, xz23)};
+#endif
+}
+#pragma GCC diagnostic pop
 
 template <class Id>
 PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int jnum,
@@ -250,11 +288,11 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
   for (int jj = 0; jj < jnum; jj += 8) {
     const __mmask8 live = static_cast<__mmask8>(jnum - jj >= 8 ? 0xff : (1u << (jnum - jj)) - 1);
     const __m256i j = _mm256_and_si256(_mm256_maskz_loadu_epi32(live, jlist + jj), index_mask);
-    const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
+    const Positions xj = neighbor_positions(a.x, j, live);
     const __m512d zero = _mm512_setzero_pd();
-    const __m512d delx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x, 8), xi);
-    const __m512d dely = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x + 1, 8), yi);
-    const __m512d delz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, j3, a.x + 2, 8), zi);
+    const __m512d delx = _mm512_sub_pd(xj.x, xi);
+    const __m512d dely = _mm512_sub_pd(xj.y, yi);
+    const __m512d delz = _mm512_sub_pd(xj.z, zi);
     const __m512d rsq = _mm512_add_pd(
         _mm512_add_pd(_mm512_mul_pd(delx, delx), _mm512_mul_pd(dely, dely)),
         _mm512_mul_pd(delz, delz));
