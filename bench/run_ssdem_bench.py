@@ -24,7 +24,7 @@ Writes bench/results/ssdem_bench.md and bench/results/restitution_error.png; the
 go to bench/results/*.log (git-ignored).
 
 Usage: .venv/bin/python bench/run_ssdem_bench.py [--scenes settled chute] [--np 1 2]
-           [--newton on off] [--builds generic x86-64-v3 x86-64-v4] [--repeats 5] [--steps 1000]
+           [--newton on off] [--builds generic x86-64-v3 x86-64-v4 ...] [--repeats 5] [--steps 1000]
 """
 
 import argparse
@@ -68,9 +68,12 @@ SECTIONS = ["Pair", "Neigh", "Comm", "Modify", "Output", "Other"]
 SCENES = ["settled", "chute"]
 # the builds of the contact blocks (src/USER-PKDDEM/core/ssdem_batch_dispatch.cpp) and the CPU
 # flags each needs
-BUILDS = ["generic", "x86-64-v3", "x86-64-v4"]
-BUILD_FLAGS = {"generic": [], "x86-64-v3": ["avx2", "fma", "bmi2"],
-               "x86-64-v4": ["avx2", "fma", "bmi2", "avx512f", "avx512dq", "avx512vl", "avx512bw"]}
+# (each x86 instruction set twice: scalar loads, and gathers: docs/pair_ssdem.md)
+BUILDS = ["generic", "x86-64-v3", "x86-64-v3-gather", "x86-64-v4", "x86-64-v4-gather"]
+_V3_FLAGS = ["avx2", "fma", "bmi2"]
+_V4_FLAGS = _V3_FLAGS + ["avx512f", "avx512dq", "avx512vl", "avx512bw"]
+BUILD_FLAGS = {"generic": [], "x86-64-v3": _V3_FLAGS, "x86-64-v3-gather": _V3_FLAGS,
+               "x86-64-v4": _V4_FLAGS, "x86-64-v4-gather": _V4_FLAGS}
 BUILD_RAN = re.compile(r"^Pair style ssdem: contact blocks run the (\S+) build", re.M)
 
 
