@@ -77,14 +77,16 @@ const Build *find_build(const std::string &name)
 // list reads them, to time the builds on: a fraction of a millisecond a pass.
 class TimingScene {
  public:
-  TimingScene() : v(3 * kSpheres), omega(3 * kSpheres), radius(kSpheres, 0.5), mass(kSpheres, 1.0),
-                  history(kPairs), batch(std::make_unique<SsdemBatch>())
+  TimingScene()
+      : v(3 * kSpheres), omega(3 * kSpheres), radius(kSpheres, 0.5), mass(kSpheres, 1.0),
+        history(kPairs), batch(std::make_unique<SsdemBatch>())
   {
     unsigned state = 12345u;    // (a fixed sequence: the same scene on every CPU)
     auto next = [&state] { return state = state * 1664525u + 1013904223u; };
     for (double &x : v) x = 1e-3 * (static_cast<int>((next() >> 8) % 2001) - 1000);
     for (double &x : omega) x = 1e-3 * (static_cast<int>((next() >> 8) % 2001) - 1000);
-    for (int k = 0; k < 2 * kPairs; k++) index.push_back(static_cast<int>((next() >> 10) % kSpheres));
+    for (int k = 0; k < 2 * kPairs; k++)
+      index.push_back(static_cast<int>((next() >> 10) % kSpheres));
     spheres.v = spheres.v_end = v.data();
     spheres.omega = spheres.omega_end = omega.data();
     spheres.radius = radius.data();
