@@ -234,7 +234,7 @@ def report(results, args, command, total):
     L.append("")
     L.append("## Flow rate\n")
     L.append("| D (cm) | engine | W (kg/s) | +- | window (s) | grains in window | "
-             "out at end | Beverloo, S12 fit (kg/s) |")
+             "out at end | S12's W-fit, extrapolated (kg/s) |")
     L.append("|---|---|---|---|---|---|---|---|")
     for D in Ds:
         for e in ("pkddem", "stock"):

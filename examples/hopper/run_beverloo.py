@@ -2,12 +2,15 @@
 
     W = C rho sqrt(g) (D - k d)^(5/2)
 
-with rho the GRAIN density (as S12 fit it; the bulk density would be about 0.6 rho and give a C
-larger by 1/0.6).  W^(2/5) is linear in D:  W^(2/5) = (C rho sqrt(g))^(2/5) (D - k d), so a
-straight-line fit (numpy only) gives C from the slope and k from the intercept.
+with rho the GRAIN density (1000 kg/m^3).  S12's recorded C = 0.697 is in the BULK density's
+convention (about 610 kg/m^3): their five flow rates, fitted here with the grain density, give
+C = 0.435 and k = 2.58, the numbers to compare ours with (S12_C, S12_K).  W^(2/5) is linear in
+D:  W^(2/5) = (C rho sqrt(g))^(2/5) (D - k d), so a straight-line fit (numpy only) gives C from
+the slope and k from the intercept.
 
 Run from this folder:   ../../.venv/bin/python run_beverloo.py [--np 2] [--seed 4821] [--no-run]
-                        [--ratios 4 4.75 ...] [--Rd 7] [--Hd 36] [--kn 2e4] [--tdis 3] [--out DIR]
+                        [--ratios 4 4.75 ...] [--Rd 7] [--Hd 36] [--kn 2e4] [--kt K] [--et 0.8]
+                        [--hfac 30] [--tdis 3] [--out DIR]
 Writes flow.D<D>.dat (one per hole), beverloo.md (the table) and beverloo.png (the plot) into
 the folder --out (default: run/ here, which git ignores; the committed beverloo.md and
 beverloo.png beside this script are written only when asked for, with --out .). The last line
@@ -34,12 +37,17 @@ MPIRUN = os.environ.get("PKDDEM_MPIRUN", os.path.join(HERE, "..", "..", ".venv",
 DEFAULT_OUT = os.path.join(HERE, "run")
 OUT = DEFAULT_OUT    # where the runs and results go (--out)
 d, rho, g = 0.02, 1000.0, 9.81          # must match in.hopper
+GRAIN_MASS = rho * np.pi / 6 * d ** 3   # kg (4.19 g)
 RATIOS = [4.0, 4.75, 5.5, 6.25, 7.0]    # D/d
-S12_C, S12_K = 0.697, 2.32
+# S12's hopper of radius 120 cm: hole diameters (m) and flow rates (kg/s; S12 give 1e4 g/s)
+S12_D = np.array([0.60, 0.70, 0.80, 0.90, 1.00])
+S12_W = np.array([30.29, 46.10, 66.13, 90.27, 119.2]) * 10.0
+S12_RECORDED_C, S12_RECORDED_K = 0.697, 2.32     # as S12 state them (bulk density)
+S12_BASELINE_W = 13.10                           # kg/s: hopper radius 50 cm, hole radius 10 cm
 # What README.md expects of the default hopper (Rd 7, Hd 36, kn 2e4, tdis 3): C in about
 # 0.3-0.7 and k in about 1-2.5, residuals of a few percent (the bounds test_hopper.py checks);
 # one hole's W within the bed-to-bed scatter (up to 10%) of the committed beverloo.md's.
-DEFAULTS = {"Rd": 7, "Hd": 36, "kn": 2.0e4, "tdis": 3.0}
+DEFAULTS = {"Rd": 7, "Hd": 36, "kn": 2.0e4, "kt": -1, "et": 0.8, "hfac": 30, "tdis": 3.0}
 EXPECTED_C, EXPECTED_K, MAX_RESIDUAL, W_SCATTER = (0.25, 0.75), (0.9, 2.6), 0.05, 0.10
 
 
@@ -51,6 +59,7 @@ def run(D, args):
     cmd = [MPIRUN, "-np", str(args.np), LMP, "-in", "in.hopper", "-var", "D", f"{D:.4f}",
            "-var", "seed", str(args.seed), "-var", "tdis", str(args.tdis),
            "-var", "Rd", str(args.Rd), "-var", "Hd", str(args.Hd), "-var", "kn", str(args.kn),
+           "-var", "kt", str(args.kt), "-var", "et", str(args.et), "-var", "hfac", str(args.hfac),
            "-var", "traj_frames", str(args.traj_frames),
            "-log", f"log.D{D:.4f}", "-screen", "none"]
     t0 = time.time()
@@ -101,6 +110,10 @@ def fit_beverloo(Ds, W):
     return C, k, sC, sk
 
 
+# S12's five W fitted as ours are (grain density, d = 2 cm): C = 0.435, k = 2.58
+S12_C, S12_K = fit_beverloo(S12_D, S12_W)[:2]
+
+
 def reference_rates():
     """{D/d: W} of the committed beverloo.md beside this script (empty if it is not there)."""
     path = os.path.join(HERE, "beverloo.md")
@@ -114,7 +127,7 @@ def verdict(args, Ds, W, fit):
     """One line: the run against what README.md expects of the default hopper."""
     if any(float(getattr(args, key)) != value for key, value in DEFAULTS.items()):
         return "verdict: no expected range for this hopper (README.md's is for the default " \
-               "Rd 7, Hd 36, kn 2e4, tdis 3)"
+               "Rd 7, Hd 36, kn 2e4, kt 2/7 kn, et 0.8, hfac 30, tdis 3)"
     if len(Ds) > 2:
         C, k, largest = fit
         growing = bool(np.all(np.diff(W[np.argsort(Ds)]) > 0))
@@ -152,6 +165,11 @@ def main():
     ap.add_argument("--Rd", type=int, default=DEFAULTS["Rd"], help="hopper radius in grain diameters")
     ap.add_argument("--Hd", type=int, default=DEFAULTS["Hd"], help="hopper height in grain diameters")
     ap.add_argument("--kn", default="2.0e4", help="normal spring constant (N/m)")
+    ap.add_argument("--kt", default="-1",
+                    help="tangential spring constant (N/m; default -1: pair ssdem's 2/7 kn)")
+    ap.add_argument("--et", default="0.8", help="tangential restitution (S12's C_t: 0.9295)")
+    ap.add_argument("--hfac", type=int, default=DEFAULTS["hfac"],
+                    help="the discharge's step is tau/hfac (the fill's: tau/30)")
     ap.add_argument("--traj-frames", dest="traj_frames", type=int, default=0,
                     help="frames of each hole's OVITO trajectory dump.hopper.D<D> (default 0: "
                          "none; about 17 MB per hole at the deck's own 100)")
@@ -180,29 +198,33 @@ def main():
         res = (W - fit) / fit
     else:
         fit = res = None
-    lines = ["| D (cm) | D/d | W (kg/s) | +- | window (s) | grains in window | Beverloo fit (kg/s) | residual | S12 fit (kg/s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| D (cm) | D/d | W (kg/s) | +- | W (grains/s) | window (s) | grains in window "
+             "| Beverloo fit (kg/s) | residual | S12's W-fit, extrapolated (kg/s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for j, (D, r) in enumerate(zip(Ds, rows)):
         fitted = "-" if fit is None else f"{fit[j]:.3f}"
         residual = "-" if fit is None else f"{res[j] * 100:+.1f}%"
-        lines.append(f"| {D * 100:.1f} | {D / d:.2f} | {r[0]:.3f} | {r[1]:.3f} | {r[2]:.2f}-{r[3]:.2f} | {r[4]} "
+        lines.append(f"| {D * 100:.1f} | {D / d:.2f} | {r[0]:.3f} | {r[1]:.3f} "
+                     f"| {r[0] / GRAIN_MASS:.0f} | {r[2]:.2f}-{r[3]:.2f} | {r[4]} "
                      f"| {fitted} | {residual} | {beverloo(D, S12_C, S12_K):.3f} |")
     if fit is None:
         summary = (f"One hole: W = {W[0]:.3f} +- {dW[0]:.3f} kg/s. No Beverloo fit: C and k need two "
-                   f"holes at least (three for their uncertainties).  S12: C = {S12_C}, k = {S12_K}.")
+                   f"holes at least (three for their uncertainties).")
     elif sC is None:
         summary = (f"Fit (grain density rho = {rho:g} kg/m^3, d = {d * 100:g} cm): C = {C:.3f}, "
                    f"k = {k:.2f}, through two holes exactly (no uncertainties: three holes at least "
-                   f"give them).  S12: C = {S12_C}, k = {S12_K}.")
+                   f"give them).")
     else:
         summary = (f"Fit (grain density rho = {rho:g} kg/m^3, d = {d * 100:g} cm): C = {C:.3f} +- {sC:.3f}, "
                    f"k = {k:.2f} +- {sk:.2f}; rms residual {np.sqrt(np.mean(res ** 2)) * 100:.1f}%, "
-                   f"largest {np.max(np.abs(res)) * 100:.1f}%.  S12: C = {S12_C}, k = {S12_K}.")
-    # for comparison with S12: C with k held at S12's 2.32 (least squares in W^(2/5))
+                   f"largest {np.max(np.abs(res)) * 100:.1f}%.")
+    summary += (f"  S12's W fitted so: C = {S12_C:.3f}, k = {S12_K:.2f} (as recorded, in the bulk "
+                f"density's convention: C = {S12_RECORDED_C}, k = {S12_RECORDED_K}).")
+    # for comparison with S12: C with k held at S12's (least squares in W^(2/5))
     y = W ** 0.4
     a_k = np.sum(y * (Ds - S12_K * d)) / np.sum((Ds - S12_K * d) ** 2)
     C_k = a_k ** 2.5 / (rho * np.sqrt(g))
-    summary += f"  With k held at {S12_K}: C = {C_k:.3f}."
+    summary += f"  With k held at S12's {S12_K:.2f}: C = {C_k:.3f}."
     table = "\n".join(lines) + "\n\n" + summary + "\n"
     with open(os.path.join(OUT, "beverloo.md"), "w") as f:
         f.write(table)
@@ -215,7 +237,8 @@ def main():
     ax.errorbar(Ds * 100, W, yerr=dW, fmt="o", label="pkddem, measured")
     if fit is not None:
         ax.plot(Dl * 100, beverloo(Dl, C, k), "-", label=f"Beverloo fit: C = {C:.3f}, k = {k:.2f}")
-    ax.plot(Dl * 100, beverloo(Dl, S12_C, S12_K), "--", label=f"S12 fit: C = {S12_C}, k = {S12_K}")
+    ax.plot(Dl * 100, beverloo(Dl, S12_C, S12_K), "--",
+            label=f"S12's W (D/d 30-50) fitted: C = {S12_C:.3f}, k = {S12_K:.2f}")
     ax.set_xlabel("hole diameter D (cm)")
     ax.set_ylabel("flow rate W (kg/s)")
     ax.legend()

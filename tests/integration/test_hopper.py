@@ -40,11 +40,19 @@ def hopper_follows_beverloo():
     # measured rates scatter by 1-2% between seeds, so 5% from the fit is a real misfit
     assert rates == sorted(rates) and len(rates) >= 4, rates
     assert largest < 5.0, summary
-    # a hopper 14 d wide is narrower than Beverloo's validity (> D + 30 d): the README expects
-    # C in about 0.3-0.7 (grain density) and k in about 1-2.5, against S12's 0.697 and 2.32
+    # the README's range for this hopper (grain density): beds of earlier builds gave C = 0.30-0.33
+    # and k = 1.16-1.36; S12's own flow rates, fitted so at D/d = 30-50, give 0.435 and 2.58
     assert 0.25 < c < 0.75, c
     assert 0.9 < k < 2.6, k
-    return f"C = {c}, k = {k}, largest residual {largest}%"
+    # one hole: its W and no fit (a fit of one point has no line), re-read from the same runs
+    one = subprocess.run([str(pkdtest.ROOT / ".venv" / "bin" / "python"), str(HOPPER / "run_beverloo.py"),
+                          "--out", str(work), "--no-run", "--ratios", "6.25"],
+                         env=pkdtest.env(), capture_output=True, text=True, timeout=120)
+    assert one.returncode == 0, one.stdout[-2000:] + one.stderr[-2000:]
+    w_one = float(re.search(r"One hole: W = (\S+) \+-", one.stdout).group(1))
+    assert abs(w_one - rates[3]) < 1e-9 * rates[3], (w_one, rates)
+    assert "\nverdict: " in one.stdout, one.stdout[-2000:]
+    return f"C = {c}, k = {k}, largest residual {largest}%; one hole: W = {w_one} kg/s"
 
 
 if __name__ == "__main__":
