@@ -25,13 +25,8 @@ example), and the measurement window (run_beverloo.steady_rate: after 0.3 s and 
 grains, before 50%).
 """
 import argparse
-import datetime
-import json
 import os
-import shutil
-import subprocess
 import sys
-import time
 
 import matplotlib
 
@@ -40,21 +35,18 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
-import run_beverloo as rb  # noqa: E402  (steady_rate, d, rho, the launcher)
-
-sys.path.insert(0, os.path.join(ROOT, "bench"))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+import hopper_runs as hr  # noqa: E402  (one run in a folder of its own)
+import run_beverloo as rb  # noqa: E402  (steady_rate, d, rho, S12's W)
 
 TABLES = HERE                 # where s12_baseline.md and .png go
 RUNS = os.path.join(HERE, "s12_baseline")
 BEDS = os.path.join(RUNS, "beds")
-S12_W = 13.10                 # kg/s (1.310e4 g/s)
+S12_W = rb.S12_BASELINE_W     # kg/s (1.310e4 g/s)
 RD, D = 25, 0.20              # hopper radius 25 d = 50 cm, hole radius 10 cm
 TDIS = 1.2                    # s of discharge (W's window: 0.3-1.2 s)
 S12_CONTACT = {"kt_over_kn": 2.29e4 / 8.0e4, "et": 0.9295}
-GRAIN_MASS = rb.rho * np.pi / 6 * rb.d ** 3
+GRAIN_MASS = rb.GRAIN_MASS
 
 # name: (kn, seed, hfac, Hd, what it measures).  kt = 2.29/8 kn and et = 0.9295 throughout.
 CONFIGS = {
@@ -78,80 +70,36 @@ def bed_path(kn, seed, Hd):
     return os.path.join(BEDS, f"settled.{seed}.R{RD}.H{Hd}.kn{kn:g}.restart")
 
 
-def log_path(name):
-    return os.path.join(RUNS, name, f"log.D{D:.4f}")
+def folder_of(name):
+    return os.path.join(RUNS, name)
 
 
 def complete(name):
-    path = log_path(name)
-    return os.path.isfile(path) and "grains out in" in open(path).read()
+    return hr.complete(folder_of(name), D)
 
 
 def run(name, np_):
     kn, seed, hfac, Hd, _ = CONFIGS[name]
-    folder = os.path.join(RUNS, name)
-    os.makedirs(folder, exist_ok=True)
     os.makedirs(BEDS, exist_ok=True)
-    shutil.copy(os.path.join(HERE, "in.hopper"), folder)
-    filled_here = not os.path.isfile(bed_path(kn, seed, Hd))
-    cmd = [rb.MPIRUN, "-np", str(np_), rb.LMP, "-in", "in.hopper", "-var", "D", f"{D:.4f}",
-           "-var", "seed", str(seed), "-var", "tdis", str(TDIS), "-var", "Rd", str(RD),
-           "-var", "Hd", str(Hd), "-var", "kn", f"{kn:g}", "-var", "kt", f"{kt_of(kn):.6g}",
-           "-var", "et", str(S12_CONTACT["et"]), "-var", "hfac", str(hfac),
-           "-var", "bed", bed_path(kn, seed, Hd), "-var", "traj_frames", "0",
-           "-log", os.path.basename(log_path(name)), "-screen", "none"]
-    t0 = time.time()
-    subprocess.run(cmd, cwd=folder, check=True)
-    wall = time.time() - t0
-    record = {"date": datetime.date.today().isoformat(), "cpu": cpu_name(), "ranks": np_,
-              "commit": git_commit_marked(ROOT, outputs=("examples/hopper/s12_baseline",)),
-              "wall_s": round(wall, 1), "filled_here": filled_here}
-    with open(os.path.join(folder, "run.json"), "w") as f:
-        json.dump(record, f, indent=1)
-    for dump in ("dump.settled.particles", "dump.settled.network"):   # 10 MB each; the bed
-        path = os.path.join(folder, dump)                              # file has the same
-        if os.path.isfile(path):
-            os.remove(path)
-    return wall
-
-
-def loop_times(name):
-    """(seconds, steps, atom-steps) of the fill and of the discharge, from the log's runs."""
-    fill, discharge = [0.0, 0, 0.0], [0.0, 0, 0.0]
-    part = fill
-    text = open(log_path(name)).read().splitlines()
-    for line in text:
-        if line.startswith("Loop time of"):
-            s = line.split()
-            seconds, steps, atoms = float(s[3]), int(s[8]), int(s[11])
-            if steps == 0:
-                part = discharge
-                continue
-            part[0] += seconds
-            part[1] += steps
-            part[2] += steps * atoms      # atoms at the end: an underestimate for the drain
-    return fill, discharge
+    variables = {"seed": seed, "tdis": TDIS, "Rd": RD, "Hd": Hd, "kn": f"{kn:g}",
+                 "kt": f"{kt_of(kn):.6g}", "et": S12_CONTACT["et"], "hfac": hfac,
+                 "bed": bed_path(kn, seed, Hd)}
+    return hr.run_case(folder_of(name), D, variables, np_, RUNS)
 
 
 def analyse(name):
-    folder = os.path.join(RUNS, name)
+    folder = folder_of(name)
     W, dW, t0, t1, n_window, n0 = rb.steady_rate(D, out=folder)
     t, m, n = np.loadtxt(os.path.join(folder, f"flow.D{D:.4f}.dat"), unpack=True)
     sel = (t >= t0) & (t <= t1)
     mid = 0.5 * (t0 + t1)
     halves = [np.polyfit(t[sel & (t <= mid)], m[sel & (t <= mid)], 1)[0],
               np.polyfit(t[sel & (t >= mid)], m[sel & (t >= mid)], 1)[0]]
-    fill, discharge = loop_times(name)
-    with open(os.path.join(folder, "run.json")) as f:
-        record = json.load(f)
+    fill, discharge = hr.loop_times(folder, D)
+    record = hr.read_record(folder)
     return {"name": name, "W": W, "dW": dW, "window": (t0, t1), "n_window": n_window, "N0": n0,
             "halves": halves, "fill": fill, "discharge": discharge, "record": record,
             "t": t, "m": m}
-
-
-def mean_and_error(values):
-    v = np.array(values)
-    return v.mean(), (v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan"))
 
 
 def report(results):
@@ -165,18 +113,22 @@ def report(results):
          f"({S12_W / GRAIN_MASS:.0f} grains/s of 4.19 g).",
          "",
          "| run | kn (N/m) | h | Hd | grains | W (kg/s) | +- | W (grains/s) | vs S12 "
-         "| halves (kg/s) | window (s) | fill, discharge (min) | date, CPU, ranks, commit |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| halves (kg/s) | window (s) | fill, discharge (min) | fill: core-us per grain-step "
+         "| date, CPU, ranks, commit |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         kn, seed, hfac, Hd, _ = CONFIGS[r["name"]]
         rec = r["record"]
         h = np.pi * np.sqrt(0.5 * GRAIN_MASS / kn) / hfac
         fill_min = r["fill"][0] / 60 if rec.get("filled_here") else float("nan")
+        # CPU cost of the fill (all of its grains on every step): core-microseconds per grain-step
+        cost = r["fill"][0] * rec["ranks"] / max(r["fill"][1] * r["N0"], 1) * 1e6
         L.append(f"| {r['name']} | {kn:.0e} | tau/{hfac} = {h * 1e6:.1f} us | {Hd} | {r['N0']} "
                  f"| {r['W']:.2f} | {r['dW']:.2f} | {r['W'] / GRAIN_MASS:.0f} "
                  f"| {(r['W'] / S12_W - 1) * 100:+.1f}% | {r['halves'][0]:.2f}, {r['halves'][1]:.2f} "
                  f"| {r['window'][0]:.2f}-{r['window'][1]:.2f} "
                  f"| {'-' if np.isnan(fill_min) else f'{fill_min:.1f}'}, {r['discharge'][0] / 60:.1f} "
+                 f"| {'-' if np.isnan(fill_min) else f'{cost:.3f}'} "
                  f"| {rec['date']}, {rec['cpu']}, {rec['ranks']}, {rec['commit']} |")
     L.append("")
     L.append("W is the slope of mass out against time over the window (its +- the fit's "
@@ -187,7 +139,7 @@ def report(results):
         have = [by[n]["W"] for n in names if n in by]
         if not have:
             return
-        mean, err = mean_and_error(have)
+        mean, err = hr.mean_and_error(have)
         off = mean / S12_W - 1
         err_text = f" +- {err:.2f} (standard error of {len(have)} fills)" if len(have) > 1 else \
             " (one fill: no fill-to-fill error)"

@@ -1,0 +1,85 @@
+"""One run of in.hopper in a folder of its own, as the S12 drivers (run_s12_baseline.py,
+run_s12_trends.py) make them: the deck's log and flow file, and run.json (date, CPU, ranks,
+commit, wall time).  A folder whose log is complete counts as done and is not run again."""
+import datetime
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+import run_beverloo as rb  # noqa: E402  (the launcher and lmp)
+
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
+
+SETTLED_DUMPS = ("dump.settled.particles", "dump.settled.network")
+
+
+def log_path(folder, D):
+    return os.path.join(folder, f"log.D{D:.4f}")
+
+
+def complete(folder, D):
+    path = log_path(folder, D)
+    return os.path.isfile(path) and "grains out in" in open(path).read()
+
+
+def run_case(folder, D, variables, np_, outputs):
+    """Runs in.hopper with -var NAME VALUE for each of `variables` (and D, no trajectory) in
+    folder; writes run.json.  `outputs`: the results folder, left out of the commit's dirty mark."""
+    os.makedirs(folder, exist_ok=True)
+    shutil.copy(os.path.join(HERE, "in.hopper"), folder)
+    bed = variables.get("bed")
+    filled_here = bed is None or not os.path.isfile(bed)
+    cmd = [rb.MPIRUN, "-np", str(np_), rb.LMP, "-in", "in.hopper", "-var", "D", f"{D:.4f}",
+           "-var", "traj_frames", "0"]
+    for name, value in variables.items():
+        cmd += ["-var", name, str(value)]
+    cmd += ["-log", os.path.basename(log_path(folder, D)), "-screen", "none"]
+    start = datetime.datetime.now()
+    subprocess.run(cmd, cwd=folder, check=True)
+    wall = (datetime.datetime.now() - start).total_seconds()
+    record = {"date": start.date().isoformat(), "cpu": cpu_name(), "ranks": np_,
+              "commit": git_commit_marked(ROOT, outputs=(os.path.relpath(outputs, ROOT),)),
+              "wall_s": round(wall, 1), "filled_here": filled_here}
+    with open(os.path.join(folder, "run.json"), "w") as f:
+        json.dump(record, f, indent=1)
+    for dump in SETTLED_DUMPS:       # about 10 MB each at S12's scale; the bed file has them
+        path = os.path.join(folder, dump)
+        if os.path.isfile(path):
+            os.remove(path)
+    return wall
+
+
+def read_record(folder):
+    with open(os.path.join(folder, "run.json")) as f:
+        return json.load(f)
+
+
+def loop_times(folder, D):
+    """[seconds, steps] of the fill and of the discharge, from the log's 'Loop time' lines (the
+    zero-step run that writes the settled bed separates them)."""
+    fill, discharge = [0.0, 0], [0.0, 0]
+    part = fill
+    for line in open(log_path(folder, D)):
+        if line.startswith("Loop time of"):
+            s = line.split()
+            seconds, steps = float(s[3]), int(s[8])
+            if steps == 0:
+                part = discharge
+                continue
+            part[0] += seconds
+            part[1] += steps
+    return fill, discharge
+
+
+def mean_and_error(values):
+    """Mean and standard error of the mean (nan for one value)."""
+    v = np.asarray(values, dtype=float)
+    return v.mean(), (v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan"))
