@@ -10,7 +10,7 @@ the slope and k from the intercept.
 
 Run from this folder:   ../../.venv/bin/python run_beverloo.py [--np 2] [--seed 4821] [--no-run]
                         [--ratios 4 4.75 ...] [--Rd 7] [--Hd 36] [--kn 2e4] [--kt K] [--et 0.8]
-                        [--hfac 30] [--tdis 3] [--out DIR]
+                        [--hfac 30] [--tdrag 1] [--tdis 3] [--out DIR]
 Writes flow.D<D>.dat (one per hole), beverloo.md (the table) and beverloo.png (the plot) into
 the folder --out (default: run/ here, which git ignores; the committed beverloo.md and
 beverloo.png beside this script are written only when asked for, with --out .). The last line
@@ -47,7 +47,8 @@ S12_BASELINE_W = 13.10                           # kg/s: hopper radius 50 cm, ho
 # What README.md expects of the default hopper (Rd 7, Hd 36, kn 2e4, tdis 3): C in about
 # 0.3-0.7 and k in about 1-2.5, residuals of a few percent (the bounds test_hopper.py checks);
 # one hole's W within the bed-to-bed scatter (up to 10%) of the committed beverloo.md's.
-DEFAULTS = {"Rd": 7, "Hd": 36, "kn": 2.0e4, "kt": -1, "et": 0.8, "hfac": 30, "tdis": 3.0}
+DEFAULTS = {"Rd": 7, "Hd": 36, "kn": 2.0e4, "kt": -1, "et": 0.8, "hfac": 30, "tdis": 3.0,
+            "tdrag": 1.0}
 EXPECTED_C, EXPECTED_K, MAX_RESIDUAL, W_SCATTER = (0.25, 0.75), (0.9, 2.6), 0.05, 0.10
 
 
@@ -60,6 +61,7 @@ def run(D, args):
            "-var", "seed", str(args.seed), "-var", "tdis", str(args.tdis),
            "-var", "Rd", str(args.Rd), "-var", "Hd", str(args.Hd), "-var", "kn", str(args.kn),
            "-var", "kt", str(args.kt), "-var", "et", str(args.et), "-var", "hfac", str(args.hfac),
+           "-var", "tdrag", str(args.tdrag),
            "-var", "traj_frames", str(args.traj_frames),
            "-log", f"log.D{D:.4f}", "-screen", "none"]
     t0 = time.time()
@@ -168,6 +170,8 @@ def main():
     ap.add_argument("--kt", default="-1",
                     help="tangential spring constant (N/m; default -1: pair ssdem's 2/7 kn)")
     ap.add_argument("--et", default="0.8", help="tangential restitution (S12's C_t: 0.9295)")
+    ap.add_argument("--tdrag", type=float, default=DEFAULTS["tdrag"],
+                    help="settling under drag (s): about Hd/40 for lattices over Hd 50")
     ap.add_argument("--hfac", type=int, default=DEFAULTS["hfac"],
                     help="the discharge's step is tau/hfac (the fill's: tau/30)")
     ap.add_argument("--traj-frames", dest="traj_frames", type=int, default=0,

@@ -20,8 +20,9 @@ are written beside this script from whatever runs are there.
 
 What S12 does not give, and what is assumed here: the fill (S12 pour cubic-close-packed blocks
 through a funnel; here in.hopper's jittered lattice of spacing 1.1 d, Hd = 50 d high unless a
-configuration says otherwise, settling 1.4 s), the step of the cheaper kn runs (tau/30, as the
-example), and the measurement window (run_beverloo.steady_rate: after 0.3 s and 5% of the
+configuration says otherwise, settling 1.4 s: 1 s under in.hopper's drag, 0.4 s without; a
+taller lattice settles longer under the drag, Hd/40 s), the step of the cheaper kn runs (tau/30,
+as the example), and the measurement window (run_beverloo.steady_rate: after 0.3 s and 5% of the
 grains, before 50%).
 """
 import argparse
@@ -70,6 +71,11 @@ def bed_path(kn, seed, Hd):
     return os.path.join(BEDS, f"settled.{seed}.R{RD}.H{Hd}.kn{kn:g}.restart")
 
 
+def tdrag_of(Hd):
+    """in.hopper's settling under drag (s): its 1 s up to Hd 50, Hd/40 s above."""
+    return 1.0 if Hd <= 50 else Hd / 40
+
+
 def folder_of(name):
     return os.path.join(RUNS, name)
 
@@ -81,7 +87,8 @@ def complete(name):
 def run(name, np_):
     kn, seed, hfac, Hd, _ = CONFIGS[name]
     os.makedirs(BEDS, exist_ok=True)
-    variables = {"seed": seed, "tdis": TDIS, "Rd": RD, "Hd": Hd, "kn": f"{kn:g}",
+    variables = {"seed": seed, "tdis": TDIS, "Rd": RD, "Hd": Hd, "tdrag": tdrag_of(Hd),
+                 "kn": f"{kn:g}",
                  "kt": f"{kt_of(kn):.6g}", "et": S12_CONTACT["et"], "hfac": hfac,
                  "bed": bed_path(kn, seed, Hd)}
     return hr.run_case(folder_of(name), D, variables, np_, RUNS)
