@@ -42,12 +42,13 @@ def run_case(folder, D, variables, np_, outputs):
     for name, value in variables.items():
         cmd += ["-var", name, str(value)]
     cmd += ["-log", os.path.basename(log_path(folder, D)), "-screen", "none"]
+    # the commit of the deck and the code as the run starts (later commits may land meanwhile)
+    commit = git_commit_marked(ROOT, outputs=(os.path.relpath(outputs, ROOT),))
     start = datetime.datetime.now()
     subprocess.run(cmd, cwd=folder, check=True)
     wall = (datetime.datetime.now() - start).total_seconds()
     record = {"date": start.date().isoformat(), "cpu": cpu_name(), "ranks": np_,
-              "commit": git_commit_marked(ROOT, outputs=(os.path.relpath(outputs, ROOT),)),
-              "wall_s": round(wall, 1), "filled_here": filled_here}
+              "commit": commit, "wall_s": round(wall, 1), "filled_here": filled_here}
     with open(os.path.join(folder, "run.json"), "w") as f:
         json.dump(record, f, indent=1)
     for dump in SETTLED_DUMPS:       # about 10 MB each at S12's scale; the bed file has them

@@ -21,9 +21,10 @@ are written beside this script from whatever runs are there.
 What S12 does not give, and what is assumed here: the fill (S12 pour cubic-close-packed blocks
 through a funnel; here in.hopper's jittered lattice of spacing 1.1 d, Hd = 50 d high unless a
 configuration says otherwise, settling 1.4 s: 1 s under in.hopper's drag, 0.4 s without; a
-taller lattice settles longer under the drag, Hd/40 s), the step of the cheaper kn runs (tau/30,
-as the example), and the measurement window (run_beverloo.steady_rate: after 0.3 s and 5% of the
-grains, before 50%).
+taller lattice settles longer under the drag, Hd/40 s), the step of the cheaper kn runs
+(tau/30, as the example), and the measurement window (run_beverloo.steady_rate from 0.3 s to
+the end, 1.2 s: the 5% of the grains after which the example's window starts leave only at
+1.1 s here).
 """
 import argparse
 import os
@@ -96,7 +97,8 @@ def run(name, np_):
 
 def analyse(name):
     folder = folder_of(name)
-    W, dW, t0, t1, n_window, n0 = rb.steady_rate(D, out=folder)
+    # the first 5% of 67,804 grains take 1.1 s to leave: the window starts at 0.3 s alone
+    W, dW, t0, t1, n_window, n0 = rb.steady_rate(D, out=folder, start_fraction=0.0)
     t, m, n = np.loadtxt(os.path.join(folder, f"flow.D{D:.4f}.dat"), unpack=True)
     sel = (t >= t0) & (t <= t1)
     mid = 0.5 * (t0 + t1)
@@ -132,9 +134,11 @@ def report(results):
         cost = r["fill"][0] * rec["ranks"] / max(r["fill"][1] * r["N0"], 1) * 1e6
         L.append(f"| {r['name']} | {kn:.0e} | tau/{hfac} = {h * 1e6:.1f} us | {Hd} | {r['N0']} "
                  f"| {r['W']:.2f} | {r['dW']:.2f} | {r['W'] / GRAIN_MASS:.0f} "
-                 f"| {(r['W'] / S12_W - 1) * 100:+.1f}% | {r['halves'][0]:.2f}, {r['halves'][1]:.2f} "
+                 f"| {(r['W'] / S12_W - 1) * 100:+.1f}% "
+                 f"| {r['halves'][0]:.2f}, {r['halves'][1]:.2f} "
                  f"| {r['window'][0]:.2f}-{r['window'][1]:.2f} "
-                 f"| {'-' if np.isnan(fill_min) else f'{fill_min:.1f}'}, {r['discharge'][0] / 60:.1f} "
+                 f"| {'-' if np.isnan(fill_min) else f'{fill_min:.1f}'}, "
+                 f"{r['discharge'][0] / 60:.1f} "
                  f"| {'-' if np.isnan(fill_min) else f'{cost:.3f}'} "
                  f"| {rec['date']}, {rec['cpu']}, {rec['ranks']}, {rec['commit']} |")
     L.append("")
@@ -160,7 +164,8 @@ def report(results):
         parts = [f"tau/{CONFIGS[n][2]}: {by[n]['W']:.2f} +- {by[n]['dW']:.2f}" for n in steps]
         spread = max(by[n]["W"] for n in steps) / min(by[n]["W"] for n in steps) - 1
         L.append(f"* **h (one bed, kn 2e4)**: " + "; ".join(parts) + f" kg/s: spread "
-                 f"{spread * 100:.1f}% over a factor {CONFIGS[steps[-1]][2] // CONFIGS[steps[0]][2]} "
+                 f"{spread * 100:.1f}% over a factor "
+                 f"{CONFIGS[steps[-1]][2] // CONFIGS[steps[0]][2]} "
                  "in h (S12: insensitive to h from 0.75 to 6 us).")
     if "tall" in by and "fill1" in by:
         L.append(f"* **fill height**: Hd 80: {by['tall']['W']:.2f} kg/s against Hd 50: "

@@ -17,7 +17,7 @@ seed, and its standard error is the fills' scatter; SIGNIFICANT = 2 standard err
   an insensitivity (eps_n, h): PASS if every change is under LITTLE (5%) of W, FAIL if one is
     over it by more than 2 standard errors, WITHIN SCATTER between.
 
-    ../../.venv/bin/python run_s12_trends.py                # all sweeps, 3 fills: ~25 min on 2 cores
+    ../../.venv/bin/python run_s12_trends.py                # all sweeps, 3 fills: ~25 min, 2 cores
     ../../.venv/bin/python run_s12_trends.py --only mus h   # some sweeps
     ../../.venv/bin/python run_s12_trends.py --no-run       # only the table and plot
 Runs go to s12_trends/<case>/ (log, flow file, run.json with date, CPU, ranks, commit); the
@@ -84,7 +84,8 @@ def bed_name(params, seed):
 
 def deck_variables(params, seed):
     tdis = 3.0 * np.sqrt(G / params["g"])       # the same discharge in g's own time
-    v = {"seed": seed, "tdis": f"{tdis:.4g}", "bed": os.path.join(RUNS, "beds", bed_name(params, seed))}
+    v = {"seed": seed, "tdis": f"{tdis:.4g}",
+         "bed": os.path.join(RUNS, "beds", bed_name(params, seed))}
     for key in ("kn", "kt", "et", "en", "mus", "mur", "mut", "g", "hfac"):
         v[key] = f"{params[key]:.6g}"
     return v
@@ -172,7 +173,8 @@ def judge(sweep, table):
 def report(cases, W, sweeps):
     L = ["# S12's hopper trends",
          "",
-         "Written by `run_s12_trends.py` (set-up and verdict rules in its head). Hopper radius 7 d, "
+         "Written by `run_s12_trends.py` (set-up and verdict rules in its head). "
+         "Hopper radius 7 d, "
          f"hole D = {D / rb.d:g} d, grains d = 2 cm of 1000 kg/m^3, S12's contact at kn 2e4, "
          f"{len(SEEDS)} fills (seeds {', '.join(map(str, SEEDS))}); W in kg/s.",
          ""]
@@ -211,7 +213,8 @@ def report(cases, W, sweeps):
         L.append("")
         ax.errorbar(values, means, yerr=errors, fmt="o-")
         for j, s in enumerate(SEEDS):
-            ax.plot(values, [table.get(v, {}).get(s, np.nan) for v in values], ".", color=f"C{j + 1}")
+            ax.plot(values, [table.get(v, {}).get(s, np.nan) for v in values], ".",
+                    color=f"C{j + 1}")
         if kind == "exponent":
             ax.set_xscale("log")
             ax.set_yscale("log")
