@@ -56,16 +56,16 @@ def beverloo(D, C, k):
     return C * rho * np.sqrt(g) * np.clip(D - k * d, 0, None) ** 2.5
 
 
-def run(D, args):
+def run(D, args, seed, folder):
     cmd = [MPIRUN, "-np", str(args.np), LMP, "-in", "in.hopper", "-var", "D", f"{D:.4f}",
-           "-var", "seed", str(args.seed), "-var", "tdis", str(args.tdis),
+           "-var", "seed", str(seed), "-var", "tdis", str(args.tdis),
            "-var", "Rd", str(args.Rd), "-var", "Hd", str(args.Hd), "-var", "kn", str(args.kn),
            "-var", "kt", str(args.kt), "-var", "et", str(args.et), "-var", "hfac", str(args.hfac),
            "-var", "tdrag", str(args.tdrag),
            "-var", "traj_frames", str(args.traj_frames),
            "-log", f"log.D{D:.4f}", "-screen", "none"]
     t0 = time.time()
-    subprocess.run(cmd, cwd=OUT, check=True)
+    subprocess.run(cmd, cwd=folder, check=True)
     return time.time() - t0
 
 
@@ -163,6 +163,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--np", type=int, default=2)
     ap.add_argument("--seed", type=int, default=4821)
+    ap.add_argument("--seeds", type=int, nargs="+",
+                    help="several fills: each seed's runs in --out/seed<S>/, W averaged over them "
+                         "(its +- their standard error)")
+    ap.add_argument("--start-fraction", dest="start_fraction", type=float, default=0.05,
+                    help="W's window starts after 0.3 s and this fraction of the grains out "
+                         "(default 0.05; lower for beds much larger than the default's)")
     ap.add_argument("--tdis", type=float, default=DEFAULTS["tdis"], help="longest discharge simulated (s)")
     ap.add_argument("--no-run", action="store_true", help="only analyse existing flow.*.dat")
     ap.add_argument("--ratios", type=float, nargs="+", default=RATIOS, help="hole sizes D/d")
@@ -185,19 +191,30 @@ def main():
     args = ap.parse_args()
     global OUT
     OUT = os.path.abspath(args.out)
-    if OUT != HERE:
-        os.makedirs(OUT, exist_ok=True)
-        shutil.copy(os.path.join(HERE, "in.hopper"), OUT)
+    seeds = args.seeds or [args.seed]
+    folders = [OUT] if args.seeds is None else [os.path.join(OUT, f"seed{s}") for s in seeds]
+    for folder in folders:
+        if folder != HERE:
+            os.makedirs(folder, exist_ok=True)
+            shutil.copy(os.path.join(HERE, "in.hopper"), folder)
     Ds = np.array(args.ratios) * d
     t_all = time.time()
     if not args.no_run:
-        for j, D in enumerate(Ds):
-            print(f"hole {j + 1}/{len(Ds)}: D = {D:.4f} m (D/d = {D / d:.2f}) ...", end=" ", flush=True)
-            wall = run(D, args)
-            print(f"{wall:.1f} s", flush=True)
-    rows = [steady_rate(D) for D in Ds]
-    W = np.array([r[0] for r in rows])
-    dW = np.array([r[1] for r in rows])
+        for seed, folder in zip(seeds, folders):
+            for j, D in enumerate(Ds):
+                print(f"seed {seed}, hole {j + 1}/{len(Ds)}: D = {D:.4f} m (D/d = {D / d:.2f}) ...",
+                      end=" ", flush=True)
+                wall = run(D, args, seed, folder)
+                print(f"{wall:.1f} s", flush=True)
+    per_fill = [[steady_rate(D, out=folder, start_fraction=args.start_fraction) for D in Ds]
+                for folder in folders]
+    rows = per_fill[0]         # windows and grains of the first fill
+    fill_W = np.array([[r[0] for r in fill] for fill in per_fill])     # fills x holes
+    W = fill_W.mean(axis=0)
+    if len(folders) > 1:       # the fills' scatter
+        dW = fill_W.std(axis=0, ddof=1) / np.sqrt(len(folders))
+    else:                      # the linear fit's statistical error
+        dW = np.array([r[1] for r in rows])
     if len(Ds) > 1:
         C, k, sC, sk = fit_beverloo(Ds, W)
         fit = beverloo(Ds, C, k)
@@ -210,8 +227,8 @@ def main():
     for j, (D, r) in enumerate(zip(Ds, rows)):
         fitted = "-" if fit is None else f"{fit[j]:.3f}"
         residual = "-" if fit is None else f"{res[j] * 100:+.1f}%"
-        lines.append(f"| {D * 100:.1f} | {D / d:.2f} | {r[0]:.3f} | {r[1]:.3f} "
-                     f"| {r[0] / GRAIN_MASS:.0f} | {r[2]:.2f}-{r[3]:.2f} | {r[4]} "
+        lines.append(f"| {D * 100:.1f} | {D / d:.2f} | {W[j]:.3f} | {dW[j]:.3f} "
+                     f"| {W[j] / GRAIN_MASS:.0f} | {r[2]:.2f}-{r[3]:.2f} | {r[4]} "
                      f"| {fitted} | {residual} | {beverloo(D, S12_C, S12_K):.3f} |")
     if fit is None:
         summary = (f"One hole: W = {W[0]:.3f} +- {dW[0]:.3f} kg/s. No Beverloo fit: C and k need two "
@@ -231,6 +248,11 @@ def main():
     a_k = np.sum(y * (Ds - S12_K * d)) / np.sum((Ds - S12_K * d) ** 2)
     C_k = a_k ** 2.5 / (rho * np.sqrt(g))
     summary += f"  With k held at S12's {S12_K:.2f}: C = {C_k:.3f}."
+    if len(folders) > 1:
+        summary += (f"  W: the mean of {len(folders)} fills (seeds {', '.join(map(str, seeds))}; "
+                    "+- their standard error; window and grains: the first fill's); per fill: "
+                    + "; ".join(f"D/d {D / d:g}: " + ", ".join(f"{w:.3f}" for w in fill_W[:, j])
+                                for j, D in enumerate(Ds)) + ".")
     table = "\n".join(lines) + "\n\n" + summary + "\n"
     with open(os.path.join(OUT, "beverloo.md"), "w") as f:
         f.write(table)
@@ -250,7 +272,7 @@ def main():
     ax.legend()
     ax.set_title(f"hopper radius {args.Rd * d * 100:g} cm, grains d = {d * 100:g} cm")
     for D in Ds:
-        t, m, n = np.loadtxt(os.path.join(OUT, f"flow.D{D:.4f}.dat"), unpack=True)
+        t, m, n = np.loadtxt(os.path.join(folders[0], f"flow.D{D:.4f}.dat"), unpack=True)
         bx.plot(t, m, label=f"D/d = {D / d:.2f}")
     bx.set_xlabel("time since the hole opened (s)")
     bx.set_ylabel("mass out (kg)")
