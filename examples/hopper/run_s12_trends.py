@@ -128,6 +128,13 @@ def rates(cases):
     return out
 
 
+def zscore(mean, se):
+    """mean / se; a difference without scatter (se 0) is infinitely significant unless it is 0."""
+    if se > 0:
+        return mean / se
+    return 0.0 if mean == 0 else float(np.copysign(np.inf, mean))
+
+
 def judge(sweep, table):
     """Verdict and detail for one sweep; table[value][seed] = W."""
     key, values, statement, kind = SWEEPS[sweep]
@@ -139,7 +146,7 @@ def judge(sweep, table):
         x = np.log(values)
         per_fill = [np.polyfit(x, np.log(W[:, j]), 1)[0] for j in range(len(seeds))]
         p, se = hr.mean_and_error(per_fill)
-        z = (p - S12_G_EXPONENT) / se
+        z = zscore(p - S12_G_EXPONENT, se)
         verdict = "PASS" if abs(z) <= SIGNIFICANT else "FAIL"
         return verdict, (f"exponent {p:.3f} +- {se:.3f} over g/4..g ({len(seeds)} fills), "
                          f"{z:+.1f} standard errors from S12's {S12_G_EXPONENT}")
@@ -147,8 +154,8 @@ def judge(sweep, table):
         drop = W[0] - W[-1]                        # first value minus last, fill by fill
         d, se = hr.mean_and_error(drop)
         steps = [hr.mean_and_error(W[i + 1] - W[i]) for i in range(len(values) - 1)]
-        rises = [m / e for m, e in steps if e > 0 and m / e >= SIGNIFICANT]
-        z = d / se
+        rises = [zscore(m, e) for m, e in steps if zscore(m, e) >= SIGNIFICANT]
+        z = zscore(d, se)
         verdict = ("FAIL" if z <= -SIGNIFICANT or rises else
                    "PASS" if z >= SIGNIFICANT else "WITHIN SCATTER")
         return verdict, (f"W({key} {values[0]:g}) - W({key} {values[-1]:g}) = {d:.3f} +- "
@@ -163,7 +170,7 @@ def judge(sweep, table):
         rel = (W[i] - W[base]) / W[base]
         m, se = hr.mean_and_error(rel)
         worst = max(worst, abs(m))
-        failing |= abs(m) > LITTLE and (abs(m) - LITTLE) / se >= SIGNIFICANT
+        failing |= abs(m) > LITTLE and zscore(abs(m) - LITTLE, se) >= SIGNIFICANT
         parts.append(f"{key} {v:g}: {m * 100:+.1f} +- {se * 100:.1f}%")
     verdict = "FAIL" if failing else ("PASS" if worst < LITTLE else "WITHIN SCATTER")
     return verdict, f"against {key} {values[base]:g}: " + "; ".join(parts) + \

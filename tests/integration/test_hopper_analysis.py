@@ -1,0 +1,90 @@
+"""The hopper's analysis, on made-up data with known answers (no LAMMPS run; a second): Beverloo's
+fit recovers the C and k it was given, S12's flow rates fit to the numbers the README quotes,
+the steady-rate window reads the slope of a flow file, and run_s12_trends.py's verdicts say
+PASS, FAIL and WITHIN SCATTER where they should."""
+
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+import pkdtest
+
+sys.path.insert(0, str(pkdtest.ROOT / "examples" / "hopper"))
+import run_beverloo as rb  # noqa: E402
+import run_s12_trends as trends  # noqa: E402
+
+# fill-to-fill offsets: three fills scattered by +-1 unit of the sweep's noise
+SPREAD = np.array([1.0, -1.0, 0.0])
+
+
+def beverloo_fit_recovers_c_and_k():
+    D = np.array([4.0, 5.0, 6.0, 7.0, 8.0]) * rb.d
+    C, k, sC, sk = rb.fit_beverloo(D, rb.beverloo(D, 0.58, 1.7))
+    assert abs(C - 0.58) < 1e-9 and abs(k - 1.7) < 1e-9, (C, k)
+    assert sC < 1e-9 and sk < 1e-9, (sC, sk)
+    return f"C = {C:.6f}, k = {k:.6f}"
+
+
+def s12_flow_rates_fit():
+    # the README and run_beverloo quote C = 0.435 and k = 2.58 (grain density) for S12's five W,
+    # and a bulk density of about 610-620 kg/m^3 for S12's own C = 0.697
+    assert abs(rb.S12_C - 0.435) < 0.001 and abs(rb.S12_K - 2.58) < 0.005, (rb.S12_C, rb.S12_K)
+    bulk = rb.S12_C * rb.rho / rb.S12_RECORDED_C
+    assert 600 < bulk < 630, bulk
+    fit = rb.beverloo(rb.S12_D, rb.S12_C, rb.S12_K)
+    assert np.max(np.abs(fit / rb.S12_W - 1)) < 0.003, fit / rb.S12_W
+    return f"C = {rb.S12_C:.4f}, k = {rb.S12_K:.3f}, bulk density {bulk:.0f} kg/m^3"
+
+
+def steady_rate_reads_the_slope():
+    # 1000 grains: a start-up until 0.3 s, then 2.5 kg/s; the window ends at half the grains
+    with tempfile.TemporaryDirectory() as tmp:
+        D = 0.1
+        t = np.arange(0, 3, 0.01)
+        m = np.where(t < 0.3, 0.5 * t * t / 0.3 * 2.5, 2.5 * (t - 0.15))
+        n = np.floor(m / rb.GRAIN_MASS)
+        np.savetxt(Path(tmp) / f"flow.D{D:.4f}.dat", np.column_stack([t, m, n]))
+        (Path(tmp) / f"log.D{D:.4f}").write_text(
+            "discharge D = 0.1: 500 of 1000 grains out in 3.0 s\nTotal wall time: 0:00:01\n")
+        W, dW, t0, t1, _, n0 = rb.steady_rate(D, out=tmp)
+        assert n0 == 1000 and abs(W - 2.5) < 1e-9 and t0 > 0.3, (W, t0, n0)
+        assert n[(t >= t0) & (t <= t1)].max() < 500, t1
+    return f"W = {W:.6f} kg/s over {t0:.2f}-{t1:.2f} s"
+
+
+def table(values, w_of_value, noise):
+    """W[value][seed]: the fills' offsets differ from value to value, as independent fills do."""
+    return {v: {s: w_of_value(v) * (1 + noise * e)
+                for s, e in zip(trends.SEEDS, np.roll(SPREAD, i))}
+            for i, v in enumerate(values)}
+
+
+def trend_verdicts():
+    got = {}
+    g_values = trends.SWEEPS["g"][1]
+    got["g 0.55"] = trends.judge("g", table(g_values, lambda g: 3.0 * g ** 0.55, 0.01))[0]
+    got["g 0.30"] = trends.judge("g", table(g_values, lambda g: 3.0 * g ** 0.30, 0.01))[0]
+    mus = trends.SWEEPS["mus"][1]
+    got["mus falls"] = trends.judge("mus", table(mus, lambda m: 3.0 - m, 0.01))[0]
+    got["mus rises"] = trends.judge("mus", table(mus, lambda m: 3.0 + m, 0.01))[0]
+    got["mus flat"] = trends.judge("mus", table(mus, lambda m: 3.0, 0.05))[0]
+    got["mur falls"] = trends.judge("mur", table([0.0, 0.5], lambda m: 3.0 - m, 0.01))[0]
+    en = trends.SWEEPS["en"][1]
+    got["en flat"] = trends.judge("en", table(en, lambda e: 3.0 * (1 + 0.01 * e), 0.005))[0]
+    got["en +20%"] = trends.judge("en", table(en, lambda e: 3.0 * (1.2 if e == 0.5 else 1),
+                                              0.005))[0]
+    got["en +6% noisy"] = trends.judge("en", table(en, lambda e: 3.0 * (1.06 if e == 0.5 else 1),
+                                                   0.05))[0]
+    want = {"g 0.55": "PASS", "g 0.30": "FAIL", "mus falls": "PASS", "mus rises": "FAIL",
+            "mus flat": "WITHIN SCATTER", "mur falls": "PASS", "en flat": "PASS",
+            "en +20%": "FAIL", "en +6% noisy": "WITHIN SCATTER"}
+    assert got == want, {k: (got[k], want[k]) for k in want if got[k] != want[k]}
+    assert trends.judge("mur", {0.0: {4821: 1.0}, 0.5: {4821: 0.9}})[0] == "NOT RUN"
+    return ", ".join(f"{k}: {v}" for k, v in got.items())
+
+
+if __name__ == "__main__":
+    pkdtest.main([beverloo_fit_recovers_c_and_k, s12_flow_rates_fit, steady_rate_reads_the_slope,
+                  trend_verdicts])
