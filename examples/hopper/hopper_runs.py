@@ -32,7 +32,8 @@ def complete(folder, D):
 
 def run_case(folder, D, variables, np_, outputs):
     """Runs in.hopper with -var NAME VALUE for each of `variables` (and D, no trajectory) in
-    folder; writes run.json.  `outputs`: the results folder, left out of the commit's dirty mark."""
+    folder; writes run.json.  `outputs`: the driver's results (its runs' folder, its table and
+    plot), left out of the commit's dirty mark."""
     os.makedirs(folder, exist_ok=True)
     shutil.copy(os.path.join(HERE, "in.hopper"), folder)
     bed = variables.get("bed")
@@ -43,7 +44,7 @@ def run_case(folder, D, variables, np_, outputs):
         cmd += ["-var", name, str(value)]
     cmd += ["-log", os.path.basename(log_path(folder, D)), "-screen", "none"]
     # the commit of the deck and the code as the run starts (later commits may land meanwhile)
-    commit = git_commit_marked(ROOT, outputs=(os.path.relpath(outputs, ROOT),))
+    commit = git_commit_marked(ROOT, outputs=tuple(os.path.relpath(p, ROOT) for p in outputs))
     start = datetime.datetime.now()
     subprocess.run(cmd, cwd=folder, check=True)
     wall = (datetime.datetime.now() - start).total_seconds()

@@ -44,6 +44,8 @@ import run_beverloo as rb  # noqa: E402  (steady_rate, d, rho, S12's W)
 TABLES = HERE                 # where s12_baseline.md and .png go
 RUNS = os.path.join(HERE, "s12_baseline")
 BEDS = os.path.join(RUNS, "beds")
+OUTPUTS = (RUNS, os.path.join(TABLES, "s12_baseline.md"),      # left out of run.json's dirty mark
+           os.path.join(TABLES, "s12_baseline.png"))
 S12_W = rb.S12_BASELINE_W     # kg/s (1.310e4 g/s)
 RD, D = 25, 0.20              # hopper radius 25 d = 50 cm, hole radius 10 cm
 TDIS = 1.2                    # s of discharge (W's window: 0.3-1.2 s)
@@ -92,7 +94,7 @@ def run(name, np_):
                  "kn": f"{kn:g}",
                  "kt": f"{kt_of(kn):.6g}", "et": S12_CONTACT["et"], "hfac": hfac,
                  "bed": bed_path(kn, seed, Hd)}
-    return hr.run_case(folder_of(name), D, variables, np_, RUNS)
+    return hr.run_case(folder_of(name), D, variables, np_, OUTPUTS)
 
 
 def analyse(name):

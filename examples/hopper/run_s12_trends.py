@@ -42,6 +42,8 @@ import run_beverloo as rb  # noqa: E402
 
 TABLES = HERE
 RUNS = os.path.join(HERE, "s12_trends")
+OUTPUTS = (RUNS, os.path.join(TABLES, "s12_trends.md"),      # left out of run.json's dirty mark
+           os.path.join(TABLES, "s12_trends.png"))
 D = 6.25 * rb.d
 SEEDS = [4821, 5903, 7717]
 G = 9.81
@@ -110,7 +112,8 @@ def run_all(cases, jobs):
 
     def one(name):
         params, seed = cases[name]
-        wall = hr.run_case(os.path.join(RUNS, name), D, deck_variables(params, seed), 1, RUNS)
+        wall = hr.run_case(os.path.join(RUNS, name), D, deck_variables(params, seed), 1,
+                           OUTPUTS)
         print(f"{name}: {wall:.0f} s", flush=True)
 
     for batch in (fills, reuses):          # the h cases need the base beds
