@@ -65,19 +65,27 @@ def read_record(folder):
 
 
 def loop_times(folder, D):
-    """[seconds, steps] of the fill and of the discharge, from the log's 'Loop time' lines (the
-    zero-step run that writes the settled bed separates them)."""
-    fill, discharge = [0.0, 0], [0.0, 0]
-    part = fill
+    """[seconds, steps, atom-steps, % CPU] of the fill and of the discharge, from the log's
+    'Loop time' lines (the zero-step run that writes the settled bed separates them).  A run's
+    atom-steps take the mean of its atoms at the start and at the end (the discharge drains
+    them); % CPU is LAMMPS's "% CPU use" of the part's last run (under 100: the ranks shared
+    their cores with other work)."""
+    fill, discharge = [0.0, 0, 0.0, float("nan")], [0.0, 0, 0.0, float("nan")]
+    part, atoms_before = fill, None
     for line in open(log_path(folder, D)):
+        if "% CPU use with" in line and part[1] > 0:
+            part[3] = float(line.split("%")[0])
         if line.startswith("Loop time of"):
             s = line.split()
-            seconds, steps = float(s[3]), int(s[8])
+            seconds, steps, atoms = float(s[3]), int(s[8]), int(s[11])
+            start = atoms if atoms_before is None else atoms_before
+            atoms_before = atoms
             if steps == 0:
                 part = discharge
                 continue
             part[0] += seconds
             part[1] += steps
+            part[2] += steps * 0.5 * (start + atoms)
     return fill, discharge
 
 

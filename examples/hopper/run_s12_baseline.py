@@ -124,7 +124,8 @@ def report(results):
          f"({S12_W / GRAIN_MASS:.0f} grains/s of 4.19 g).",
          "",
          "| run | kn (N/m) | h | Hd | grains | W (kg/s) | +- | W (grains/s) | vs S12 "
-         "| halves (kg/s) | window (s) | fill, discharge (min) | fill: core-us per grain-step "
+         "| halves (kg/s) | window (s) | fill, discharge (min) "
+         "| fill, discharge: core-us per grain-step (% CPU) "
          "| date, CPU, ranks, commit |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
@@ -132,8 +133,11 @@ def report(results):
         rec = r["record"]
         h = np.pi * np.sqrt(0.5 * GRAIN_MASS / kn) / hfac
         fill_min = r["fill"][0] / 60 if rec.get("filled_here") else float("nan")
-        # CPU cost of the fill (all of its grains on every step): core-microseconds per grain-step
-        cost = r["fill"][0] * rec["ranks"] / max(r["fill"][1] * r["N0"], 1) * 1e6
+        # CPU cost: core-microseconds per grain-step (the discharge's grains: the mean of its
+        # first and last count)
+        cost = r["fill"][0] * rec["ranks"] / max(r["fill"][2], 1) * 1e6
+        cost_discharge = r["discharge"][0] * rec["ranks"] / max(r["discharge"][2], 1) * 1e6
+        fill_cost = "-" if np.isnan(fill_min) else f"{cost:.3f} ({r['fill'][3]:.0f}%)"
         L.append(f"| {r['name']} | {kn:.0e} | tau/{hfac} = {h * 1e6:.1f} us | {Hd} | {r['N0']} "
                  f"| {r['W']:.2f} | {r['dW']:.2f} | {r['W'] / GRAIN_MASS:.0f} "
                  f"| {(r['W'] / S12_W - 1) * 100:+.1f}% "
@@ -141,7 +145,7 @@ def report(results):
                  f"| {r['window'][0]:.2f}-{r['window'][1]:.2f} "
                  f"| {'-' if np.isnan(fill_min) else f'{fill_min:.1f}'}, "
                  f"{r['discharge'][0] / 60:.1f} "
-                 f"| {'-' if np.isnan(fill_min) else f'{cost:.3f}'} "
+                 f"| {fill_cost}, {cost_discharge:.3f} ({r['discharge'][3]:.0f}%) "
                  f"| {rec['date']}, {rec['cpu']}, {rec['ranks']}, {rec['commit']} |")
     L.append("")
     L.append("W is the slope of mass out against time over the window (its +- the fit's "
