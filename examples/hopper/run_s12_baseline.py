@@ -207,8 +207,8 @@ def report(results):
     if fills:
         h2 = np.pi * np.sqrt(0.5 * GRAIN_MASS / 2.0e4) / 30 * 1e6
         bx.plot([h2] * len(fills), fills, "x", label="kn 2e4, other fills")
-    bx.axhline(S12_W, color="k", ls="--", label="S12 (h = 3 us, kn 8e4)")
-    bx.axhspan(0.9 * S12_W, 1.1 * S12_W, color="0.9")
+    bx.plot([3.0], [S12_W], "k*", ms=10, label="S12 (h = 3 us, kn 8e4)")
+    bx.axhspan(0.9 * S12_W, 1.1 * S12_W, color="0.9", label="S12's W +- 10%")
     bx.set_xscale("log")
     bx.set_xlabel("step h (us)")
     bx.set_ylabel("W (kg/s)")
