@@ -1,8 +1,12 @@
-"""The hopper's analysis, on made-up data with known answers (no LAMMPS run; a second): Beverloo's
-fit recovers the C and k it was given, S12's flow rates fit to the numbers the README quotes,
-the steady-rate window reads the slope of a flow file, and run_s12_trends.py's verdicts say
-PASS, FAIL and WITHIN SCATTER where they should."""
+"""The hopper's analysis, on made-up data with known answers: Beverloo's fit recovers the C and k
+it was given, S12's flow rates fit to the numbers the README quotes, the steady-rate window
+reads the slope of a flow file, and run_s12_trends.py's verdicts say PASS, FAIL and WITHIN
+SCATTER where they should. And in.hopper, run tiny (a few seconds), hands the drivers'
+variables to its commands, and names the settled bed by them."""
 
+import re
+import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -85,6 +89,38 @@ def trend_verdicts():
     return ", ".join(f"{k}: {v}" for k, v in got.items())
 
 
+def deck_takes_its_variables():
+    work = pkdtest.WORK / "hopper_deck_variables"
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    shutil.copy(pkdtest.ROOT / "examples" / "hopper" / "in.hopper", work)
+    given = {"Rd": 3, "Hd": 6, "D": 0.06, "tdis": 0.01, "traj_frames": 0, "kn": 3e4, "kt": 5000,
+             "en": 0.7, "et": 0.9, "mus": 0.37, "mur": 0.1, "mut": 0.2, "g": 4.905, "hfac": 45,
+             "tdrag": 0.05}
+    cmd = [str(pkdtest.LMP), "-in", "in.hopper", "-log", "log.lammps", "-screen", "none"]
+    for name, value in given.items():
+        cmd += ["-var", name, str(value)]
+    proc = subprocess.run(cmd, cwd=work, env=pkdtest.env(), capture_output=True, text=True,
+                          timeout=300)
+    log = (work / "log.lammps").read_text()
+    assert proc.returncode == 0, log[-2000:]
+    coeffs = re.findall(r"^pair_coeff\s+\* \* (kn .*)$", log, re.M)
+    assert coeffs and coeffs[-1].split() == ["kn", "30000.0", "en", "0.7", "et", "0.9", "mus",
+                                             "0.37", "mur", "0.1", "mut", "0.2", "kt", "5000"], coeffs
+    assert re.search(r"^fix\s+grav all gravity 4.905 vector 0 0 -1$", log, re.M), "gravity"
+    # the settling's drag scales with sqrt(g) and its stages with 1/sqrt(g) (g/2 here)
+    assert re.search(r"^fix\s+drag all viscous 0.10606", log, re.M), "drag"
+    steps = [int(x) for x in re.findall(r"^run\s+(\d+)$", log, re.M)]
+    tau = np.pi * np.sqrt(0.5 * rb.GRAIN_MASS / 3e4)
+    fill_dt, discharge_dt = tau / 30, tau / 45
+    assert steps[0] == int(np.ceil(0.05 * np.sqrt(2) / fill_dt)), steps
+    assert steps[-1] == int(np.ceil(0.01 / discharge_dt)), (steps, 0.01 / discharge_dt)
+    beds = [p.name for p in work.glob("settled.*.restart")]
+    assert beds == ["settled.4821.R3.H6.kn30000.0.kt5000.en0.7.et0.9.mus0.37.mur0.1.mut0.2"
+                    ".g4.905.restart"], beds
+    return f"pair_coeff * * {coeffs[-1]}; fill {steps[0]} + {steps[1]} steps, discharge {steps[-1]}"
+
+
 if __name__ == "__main__":
     pkdtest.main([beverloo_fit_recovers_c_and_k, s12_flow_rates_fit, steady_rate_reads_the_slope,
-                  trend_verdicts])
+                  trend_verdicts, deck_takes_its_variables])
