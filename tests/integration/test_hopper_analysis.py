@@ -105,8 +105,9 @@ def deck_takes_its_variables():
     log = (work / "log.lammps").read_text()
     assert proc.returncode == 0, log[-2000:]
     coeffs = re.findall(r"^pair_coeff\s+\* \* (kn .*)$", log, re.M)
-    assert coeffs and coeffs[-1].split() == ["kn", "30000.0", "en", "0.7", "et", "0.9", "mus",
-                                             "0.37", "mur", "0.1", "mut", "0.2", "kt", "5000"], coeffs
+    want = ["kn", "30000.0", "en", "0.7", "et", "0.9", "mus", "0.37", "mur", "0.1", "mut", "0.2",
+            "kt", "5000"]
+    assert coeffs and coeffs[-1].split() == want, coeffs
     assert re.search(r"^fix\s+grav all gravity 4.905 vector 0 0 -1$", log, re.M), "gravity"
     # the settling's drag scales with sqrt(g) and its stages with 1/sqrt(g) (g/2 here)
     assert re.search(r"^fix\s+drag all viscous 0.10606", log, re.M), "drag"
