@@ -52,6 +52,11 @@ DEFAULTS = {"Rd": 7, "Hd": 36, "kn": 2.0e4, "kt": -1, "et": 0.8, "hfac": 30, "td
 EXPECTED_C, EXPECTED_K, MAX_RESIDUAL, W_SCATTER = (0.25, 0.75), (0.9, 2.6), 0.05, 0.10
 
 
+def contact_time(kn):
+    """in.hopper's tau: the undamped contact time of two grains (s); its steps are tau/hfac."""
+    return np.pi * np.sqrt(0.5 * GRAIN_MASS / kn)
+
+
 def beverloo(D, C, k):
     return C * rho * np.sqrt(g) * np.clip(D - k * d, 0, None) ** 2.5
 

@@ -131,7 +131,7 @@ def report(results):
     for r in results:
         kn, seed, hfac, Hd, _ = CONFIGS[r["name"]]
         rec = r["record"]
-        h = np.pi * np.sqrt(0.5 * GRAIN_MASS / kn) / hfac
+        h = rb.contact_time(kn) / hfac
         fill_min = r["fill"][0] / 60 if rec.get("filled_here") else float("nan")
         # CPU cost: core-microseconds per grain-step (the discharge's grains: the mean of its
         # first and last count)
@@ -196,16 +196,16 @@ def report(results):
     ax.legend(fontsize=8)
     for label, names in (("kn 2e4", ["fill1.h15", "fill1", "fill1.h60"]),):
         have = [n for n in names if n in by]
-        hs = [np.pi * np.sqrt(0.5 * GRAIN_MASS / CONFIGS[n][0]) / CONFIGS[n][2] * 1e6 for n in have]
+        hs = [rb.contact_time(CONFIGS[n][0]) / CONFIGS[n][2] * 1e6 for n in have]
         bx.errorbar(hs, [by[n]["W"] for n in have], yerr=[by[n]["dW"] for n in have], fmt="o-",
                     label=f"{label}, one bed")
     kn8 = [n for n in ("kn8e4", "kn8e4.2", "kn8e4.3") if n in by]
     if kn8:
-        h8 = np.pi * np.sqrt(0.5 * GRAIN_MASS / 8.0e4) / 30 * 1e6
+        h8 = rb.contact_time(8.0e4) / 30 * 1e6
         bx.plot([h8] * len(kn8), [by[n]["W"] for n in kn8], "s", label="kn 8e4, tau/30")
     fills = [by[n]["W"] for n in ("fill2", "fill3") if n in by]
     if fills:
-        h2 = np.pi * np.sqrt(0.5 * GRAIN_MASS / 2.0e4) / 30 * 1e6
+        h2 = rb.contact_time(2.0e4) / 30 * 1e6
         bx.plot([h2] * len(fills), fills, "x", label="kn 2e4, other fills")
     bx.plot([3.0], [S12_W], "k*", ms=10, label="S12 (h = 3 us, kn 8e4)")
     bx.axhspan(0.9 * S12_W, 1.1 * S12_W, color="0.9", label="S12's W +- 10%")

@@ -112,7 +112,7 @@ def deck_takes_its_variables():
     # the settling's drag scales with sqrt(g) and its stages with 1/sqrt(g) (g/2 here)
     assert re.search(r"^fix\s+drag all viscous 0.10606", log, re.M), "drag"
     steps = [int(x) for x in re.findall(r"^run\s+(\d+)$", log, re.M)]
-    tau = np.pi * np.sqrt(0.5 * rb.GRAIN_MASS / 3e4)
+    tau = rb.contact_time(3e4)
     fill_dt, discharge_dt = tau / 30, tau / 45
     assert steps[0] == int(np.ceil(0.05 * np.sqrt(2) / fill_dt)), steps
     assert steps[-1] == int(np.ceil(0.01 / discharge_dt)), (steps, 0.01 / discharge_dt)
