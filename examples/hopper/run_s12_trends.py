@@ -2,7 +2,8 @@
 
 S12 (the hopper section) state: W grows as g^0.55; W falls as mu_s goes 0 -> 0.8; W depends
 little on eps_n at low C_t; mu_r = mu_t = 0.5 slows the flow; the results are insensitive to h
-from 0.75 to 6 us.  This script runs each at the default hopper of examples/hopper (radius 7 d,
+from 0.75 to 6 us.  And, not S12's, why g's exponent is what it is (the kn sweep: STIFFNESS_NOTE
+below).  This script runs each at the default hopper of examples/hopper (radius 7 d,
 lattice 36 d, 3131 grains) through one hole, D = 6.25 d, with S12's contact (kt = 2.29/8 kn,
 et 0.9295, en 0.8, mus 0.2, walls as the grains) at kn 2e4 and h = tau/30 unless a sweep varies
 them, one fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the
@@ -18,7 +19,7 @@ seed, and its standard error is the fills' scatter; SIGNIFICANT = 2 standard err
     over it by more than 2 standard errors, WITHIN SCATTER between.
 
     ../../.venv/bin/python run_s12_trends.py                # all sweeps, 3 fills: ~25 min, 2 cores
-    ../../.venv/bin/python run_s12_trends.py --only mus h   # some sweeps
+    ../../.venv/bin/python run_s12_trends.py --only mus h   # run some sweeps (the table: all)
     ../../.venv/bin/python run_s12_trends.py --no-run       # only the table and plot
 Runs go to s12_trends/<case>/ (log, flow file, run.json with date, CPU, ranks, commit); the
 table s12_trends.md and the plot s12_trends.png beside this script.  Each LAMMPS run is serial;
@@ -60,7 +61,17 @@ SWEEPS = {
     "mur": ("mur", [0.0, 0.5], "mu_r = mu_t = 0.5 slows the flow", "falls"),
     "en":  ("en", [0.5, 0.8, 0.95], "little dependence on eps_n at low C_t", "little"),
     "h":   ("hfac", [15, 30, 60, 120], "insensitive to h from 0.75 to 6 us", "little"),
+    # not S12's: the test of why g's exponent is what it is (STIFFNESS_NOTE)
+    "kn":  ("kn", [BASE["kn"], 4 * BASE["kn"]],
+            "(not S12's) W(g, 4 kn) = 2 W(g/4, kn), and g's exponent = 1/2 - dlnW/dln kn",
+            "stiffness"),
 }
+# STIFFNESS_NOTE: the deck scales its fill and settling with g (stages as 1/sqrt(g), drag as sqrt(g)) and its
+# step with the contact time, so that W = sqrt(g) F(K) with K = kn d / (m g), the spring's
+# force at one diameter's overlap over a grain's weight, the one other group that changes with
+# g: g/4 at kn is 4 kn at g in scaled time.  g's exponent over g/4..g is then
+# 1/2 - ln(W(g, 4 kn) / W(g, kn)) / ln 4, a statement about the stiffness alone.
+EQUAL = 0.01        # the scaling's two sides agree within this (an exponent of 0.007 over 4x)
 
 
 def case_parameters(sweep, value):
@@ -69,6 +80,8 @@ def case_parameters(sweep, value):
     p[key] = value
     if key == "mur":
         p["mut"] = value        # S12 vary rolling and twisting friction together
+    if key == "kn":
+        p["kt"] = BASE["kt"] / BASE["kn"] * value     # S12's kt/kn
     return p
 
 
@@ -138,9 +151,35 @@ def zscore(mean, se):
     return 0.0 if mean == 0 else float(np.copysign(np.inf, mean))
 
 
-def judge(sweep, table):
-    """Verdict and detail for one sweep; table[value][seed] = W."""
+def judge_stiffness(table, g_table):
+    """The scaling W(g, 4 kn) = 2 W(g/4, kn), fill by fill, and the g exponent it predicts."""
+    kn, kn4 = SWEEPS["kn"][1]
+    seeds = [s for s in SEEDS if s in table.get(kn, {}) and s in table.get(kn4, {})
+             and s in g_table.get(G / 4, {})]
+    if len(seeds) < 2:
+        return "NOT RUN", (f"{len(seeds)} complete fills of kn {kn:g}, {kn4:g} and g/4 "
+                           f"(2 at least)")
+    stiff = np.array([table[kn4][s] for s in seeds])
+    soft = np.array([table[kn][s] for s in seeds])
+    low_g = np.array([g_table[G / 4][s] for s in seeds])
+    m, se = hr.mean_and_error(stiff / (2 * low_g) - 1)
+    predicted, pse = hr.mean_and_error(0.5 - np.log(stiff / soft) / np.log(4))
+    verdict = "PASS" if abs(m) < EQUAL or abs(zscore(m, se)) <= SIGNIFICANT else "FAIL"
+    return verdict, (f"W(g, kn {kn4:g}) / (2 W(g/4, kn {kn:g})) - 1 = {m * 100:+.2f} +- "
+                     f"{se * 100:.2f}% ({len(seeds)} fills; equal: within {EQUAL * 100:g}% or "
+                     f"{SIGNIFICANT:g} standard errors); the g exponent this kn dependence "
+                     f"predicts, 1/2 - ln(W(kn {kn4:g}) / W(kn {kn:g})) / ln 4 = {predicted:.3f} "
+                     f"+- {pse:.3f}; S12's {S12_G_EXPONENT} would need W to fall by "
+                     f"{(4 ** (S12_G_EXPONENT - 0.5) - 1) * 100:.0f}% from kn {kn:g} to "
+                     f"{kn4:g}")
+
+
+def judge(sweep, table, tables=None):
+    """Verdict and detail for one sweep; table[value][seed] = W (tables: every sweep's, for the
+    kn sweep, which is judged against the g sweep's)."""
     key, values, statement, kind = SWEEPS[sweep]
+    if kind == "stiffness":
+        return judge_stiffness(table, (tables or {}).get("g", {}))
     seeds = [s for s in SEEDS if all(s in table.get(v, {}) for v in values)]
     if len(seeds) < 2:
         return "NOT RUN", f"{len(seeds)} complete fills of the {len(SEEDS)} (2 at least)"
@@ -197,15 +236,19 @@ def report(cases, W, sweeps):
         L.append("")
     verdicts = {}
     fig, axes = plt.subplots(1, len(sweeps), figsize=(4 * len(sweeps), 3.6), squeeze=False)
-    for ax, sweep in zip(axes[0], sweeps):
-        key, values, statement, kind = SWEEPS[sweep]
-        table = {}
+    tables = {}
+    for sweep in sweeps:
+        key, values = SWEEPS[sweep][:2]
+        table = tables.setdefault(sweep, {})
         for name, (params, seed) in cases.items():
             if name in W and params in [case_parameters(sweep, v) for v in values]:
                 table.setdefault(params[key], {})[seed] = W[name]
-        verdict, detail = judge(sweep, table)
+    for ax, sweep in zip(axes[0], sweeps):
+        key, values, statement, kind = SWEEPS[sweep]
+        table = tables[sweep]
+        verdict, detail = judge(sweep, table, tables)
         verdicts[sweep] = verdict
-        L.append(f"## {sweep}: S12: {statement}")
+        L.append(f"## {sweep}: " + (statement if kind == "stiffness" else f"S12: {statement}"))
         L.append("")
         L.append(f"| {key} | " + " | ".join(f"W seed {s}" for s in SEEDS) + " | mean | +- |")
         L.append("|---|" + "---|" * (len(SEEDS) + 2))
@@ -231,6 +274,11 @@ def report(cases, W, sweeps):
             ref = means[-1] * (np.array(values) / values[-1]) ** S12_G_EXPONENT
             ax.plot(values, ref, "k--", label="g^0.55 (S12)")
             ax.legend(fontsize=8)
+        if kind == "stiffness" and G / 4 in tables.get("g", {}):
+            low_g = [2 * w for w in tables["g"][G / 4].values()]
+            ax.plot([values[-1]] * len(low_g), low_g, "kx", label="2 W(g/4, kn 2e4)")
+            ax.set_xscale("log")
+            ax.legend(fontsize=8)
         ax.set_xlabel(key)
         ax.set_ylabel("W (kg/s)")
         ax.set_title(f"{sweep}: {verdict}", fontsize=10)
@@ -250,11 +298,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="serial LAMMPS runs at once")
     ap.add_argument("--no-run", action="store_true", help="only the table and the plot")
     args = ap.parse_args()
-    sweeps = args.only or list(SWEEPS)
-    cases = all_cases(sweeps)
     if not args.no_run:
-        run_all(cases, args.jobs)
-    verdicts = report(cases, rates(cases), sweeps)
+        run_all(all_cases(args.only or list(SWEEPS)), args.jobs)
+    # the table and plot: every sweep, from whatever runs are complete
+    cases = all_cases(list(SWEEPS))
+    verdicts = report(cases, rates(cases), list(SWEEPS))
     for sweep, verdict in verdicts.items():
         print(f"{verdict} {sweep}")
     return 0 if all(v == "PASS" for v in verdicts.values()) else 1

@@ -81,7 +81,23 @@ def trend_verdicts():
                                               0.005))[0]
     got["en +6% noisy"] = trends.judge("en", table(en, lambda e: 3.0 * (1.06 if e == 0.5 else 1),
                                                    0.05))[0]
-    want = {"g 0.55": "PASS", "g 0.30": "FAIL", "mus falls": "PASS", "mus rises": "FAIL",
+    # W = sqrt(g) F(kn / g) (the deck's scaling), F falling 2% from kn to 4 kn: the scaling
+    # holds and predicts g's exponent 1/2 - ln(0.98) / ln 4; a g sweep of 0.55 with that kn
+    # sweep breaks it
+    kn_values = trends.SWEEPS["kn"][1]
+    def scaled(g, kn):
+        return 3.0 * np.sqrt(g / trends.G) * 0.98 ** (np.log(kn / trends.BASE["kn"] * trends.G / g)
+                                                      / np.log(4))
+    kn_table = table(kn_values, lambda kn: scaled(trends.G, kn), 0.002)
+    consistent = trends.judge("kn", kn_table, {"g": table(g_values, lambda g: scaled(g, 2e4),
+                                                          0.002)})
+    got["kn scaled"] = consistent[0]
+    predicted = float(consistent[1].split("predicts, 1/2 - ln(W(kn 80000) / W(kn 20000)) / ln 4 = ")
+                      [1].split()[0])
+    assert abs(predicted - (0.5 - np.log(0.98) / np.log(4))) < 0.003, consistent[1]
+    got["kn against g^0.55"] = trends.judge(
+        "kn", kn_table, {"g": table(g_values, lambda g: 3.0 * (g / trends.G) ** 0.55, 0.002)})[0]
+    want = {"kn scaled": "PASS", "kn against g^0.55": "FAIL", "g 0.55": "PASS", "g 0.30": "FAIL", "mus falls": "PASS", "mus rises": "FAIL",
             "mus flat": "WITHIN SCATTER", "mur falls": "PASS", "en flat": "PASS",
             "en +20%": "FAIL", "en +6% noisy": "WITHIN SCATTER"}
     assert got == want, {k: (got[k], want[k]) for k in want if got[k] != want[k]}
