@@ -48,8 +48,9 @@ OUTPUTS = (RUNS, os.path.join(TABLES, "s12_trends.md"),      # left out of run.j
 D = 6.25 * rb.d
 SEEDS = [4821, 5903, 7717]
 G = 9.81
+# gfill: the g the bed settled under, where not the discharge's (0: the discharge's)
 BASE = {"kn": 2.0e4, "kt": 2.29e4 / 8.0e4 * 2.0e4, "et": 0.9295, "en": 0.8, "mus": 0.2,
-        "mur": 0.0, "mut": 0.0, "g": G, "hfac": 30}
+        "mur": 0.0, "mut": 0.0, "g": G, "hfac": 30, "gfill": 0}
 SIGNIFICANT = 2.0
 LITTLE = 0.05
 S12_G_EXPONENT = 0.55
@@ -65,6 +66,9 @@ SWEEPS = {
     "kn":  ("kn", [BASE["kn"], 4 * BASE["kn"]],
             "(not S12's) W(g, 4 kn) = 2 W(g/4, kn), and g's exponent = 1/2 - dlnW/dln kn",
             "stiffness"),
+    "gbed": ("g", [G / 4, G / 2, G],
+             "(not S12's) W grows as g^0.55 if every bed settles at g and only the discharge "
+             "changes g", "exponent"),
 }
 # STIFFNESS_NOTE: the deck scales its fill and settling with g (stages as 1/sqrt(g), drag as sqrt(g)) and its
 # step with the contact time, so that W = sqrt(g) F(K) with K = kn d / (m g), the spring's
@@ -82,6 +86,8 @@ def case_parameters(sweep, value):
         p["mut"] = value        # S12 vary rolling and twisting friction together
     if key == "kn":
         p["kt"] = BASE["kt"] / BASE["kn"] * value     # S12's kt/kn
+    if sweep == "gbed" and value != G:
+        p["gfill"] = G
     return p
 
 
@@ -92,9 +98,16 @@ def case_name(params, seed):
 
 
 def bed_name(params, seed):
-    """Cases that differ only in h discharge the same bed."""
-    fill = {k: v for k, v in params.items() if k != "hfac"}
-    return case_name(dict(fill, hfac=BASE["hfac"]), seed) + ".restart"
+    """Cases that differ only in h, or in the discharge's g from the fill's (gfill), discharge
+    the same bed: the one of the case that fills it."""
+    fill = dict(params, hfac=BASE["hfac"], gfill=0)
+    if params["gfill"]:
+        fill["g"] = params["gfill"]
+    return case_name(fill, seed) + ".restart"
+
+
+def fills_own_bed(name, params, seed):
+    return bed_name(params, seed) == name + ".restart"
 
 
 def deck_variables(params, seed):
@@ -114,13 +127,14 @@ def all_cases(sweeps):
             for seed in SEEDS:
                 p = case_parameters(sweep, value)
                 cases[case_name(p, seed)] = (p, seed)
-    return dict(sorted(cases.items(), key=lambda kv: kv[1][0]["hfac"] != BASE["hfac"]))
+    return dict(sorted(cases.items(),
+                       key=lambda kv: not fills_own_bed(kv[0], kv[1][0], kv[1][1])))
 
 
 def run_all(cases, jobs):
     os.makedirs(os.path.join(RUNS, "beds"), exist_ok=True)
     todo = [n for n in cases if not hr.complete(os.path.join(RUNS, n), D)]
-    fills = [n for n in todo if cases[n][0]["hfac"] == BASE["hfac"]]
+    fills = [n for n in todo if fills_own_bed(n, *cases[n])]
     reuses = [n for n in todo if n not in fills]
 
     def one(name):
@@ -129,7 +143,7 @@ def run_all(cases, jobs):
                            OUTPUTS)
         print(f"{name}: {wall:.0f} s", flush=True)
 
-    for batch in (fills, reuses):          # the h cases need the base beds
+    for batch in (fills, reuses):          # the h and gbed cases need the base beds
         with cf.ThreadPoolExecutor(max_workers=jobs) as pool:
             list(pool.map(one, batch))
 

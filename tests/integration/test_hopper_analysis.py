@@ -105,6 +105,28 @@ def trend_verdicts():
     return ", ".join(f"{k}: {v}" for k, v in got.items())
 
 
+def trend_cases_share_beds():
+    """The h and gbed cases discharge the base case's bed (with their own step or g); every
+    other case fills its own, and the driver runs the fills first."""
+    cases = trends.all_cases(list(trends.SWEEPS))
+    order = list(cases)
+    for name, (params, seed) in cases.items():
+        bed = trends.bed_name(params, seed)
+        shares = params["hfac"] != trends.BASE["hfac"] or params["gfill"] != 0
+        assert trends.fills_own_bed(name, params, seed) != shares, name
+        if shares:
+            assert bed == f"base.s{seed}.restart", (name, bed)
+            assert order.index(name) > order.index(f"base.s{seed}"), name
+        variables = trends.deck_variables(params, seed)
+        assert float(variables["g"]) == params["g"], name
+    low = cases["g2.4525.gfill9.81.s4821"][0]
+    assert trends.deck_variables(low, 4821)["tdis"] == "6", trends.deck_variables(low, 4821)
+    assert "g2.4525.s4821" in cases and trends.fills_own_bed("g2.4525.s4821",
+                                                             *cases["g2.4525.s4821"])
+    return f"{len(cases)} cases, {sum(not trends.fills_own_bed(n, *c) for n, c in cases.items())} " \
+           "on the base beds"
+
+
 def deck_takes_its_variables():
     work = pkdtest.WORK / "hopper_deck_variables"
     shutil.rmtree(work, ignore_errors=True)
@@ -140,4 +162,5 @@ def deck_takes_its_variables():
 
 if __name__ == "__main__":
     pkdtest.main([beverloo_fit_recovers_c_and_k, s12_flow_rates_fit, steady_rate_reads_the_slope,
+                  trend_cases_share_beds,
                   trend_verdicts, deck_takes_its_variables])
