@@ -74,12 +74,13 @@ def run(D, args, seed, folder):
     return time.time() - t0
 
 
-def steady_rate(D, out=None, start_fraction=0.05):
+def steady_rate(D, out=None, start_fraction=0.05, start_time=0.3):
     """Linear fit of outflow mass against time over the steady middle part of the discharge.
 
     Reads flow.D<D>.dat and log.D<D> from the folder out (default: the runs' folder, --workdir).
-    The window starts after 0.3 s and after start_fraction of the grains are out (0 for a bed
-    so large that 0.3 s is the only start-up: S12's baseline), and ends at half of them.
+    The window starts after start_time (0.3 s) and after start_fraction of the grains are out (0
+    for a bed so large that 0.3 s is the only start-up: S12's baseline), and ends at half of
+    them.
     Returns W (kg/s), its error, the window's first and last time, the grains out in the window
     and the grains in the hopper when the hole opened."""
     out = OUT if out is None else out
@@ -89,9 +90,9 @@ def steady_rate(D, out=None, start_fraction=0.05):
     t, m, n = np.loadtxt(path, unpack=True)
     # drop the start-up (the arch forms and the flow accelerates: first 0.3 s and first 5% of the
     # grains) and the end (the bed is low once 50% are out)
-    sel = (t > 0.3) & (n > start_fraction * n0) & (n < 0.5 * n0)
+    sel = (t > start_time) & (n > start_fraction * n0) & (n < 0.5 * n0)
     if sel.sum() < 5:
-        sel = t > 0.3
+        sel = t > start_time
     p, cov = np.polyfit(t[sel], m[sel], 1, cov=True)
     return p[0], np.sqrt(cov[0, 0]), t[sel][0], t[sel][-1], int(n[sel][-1] - n[sel][0]), n0
 

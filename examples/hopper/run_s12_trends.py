@@ -148,13 +148,15 @@ def run_all(cases, jobs):
             list(pool.map(one, batch))
 
 
-def rates(cases):
-    """{name: W} of the complete cases."""
+def rates(cases, scaled_start=False):
+    """{name: W} of the complete cases; scaled_start: W's window starts 0.3 s sqrt(g0/g), not
+    0.3 s (the same start in each g's own time)."""
     out = {}
-    for name in cases:
+    for name, (params, _) in cases.items():
         folder = os.path.join(RUNS, name)
         if hr.complete(folder, D):
-            out[name] = rb.steady_rate(D, out=folder)[0]
+            start = 0.3 * np.sqrt(G / params["g"]) if scaled_start else 0.3
+            out[name] = rb.steady_rate(D, out=folder, start_time=start)[0]
     return out
 
 
@@ -233,7 +235,7 @@ def judge(sweep, table, tables=None):
         f" (little: under {LITTLE * 100:.0f}%)"
 
 
-def report(cases, W, sweeps):
+def report(cases, W, sweeps, W_scaled):
     L = ["# S12's hopper trends",
          "",
          "Written by `run_s12_trends.py` (set-up and verdict rules in its head). "
@@ -261,8 +263,15 @@ def report(cases, W, sweeps):
         key, values, statement, kind = SWEEPS[sweep]
         table = tables[sweep]
         verdict, detail = judge(sweep, table, tables)
+        if kind == "exponent":      # does the window's start, not scaled with g, matter?
+            scaled = {}
+            for name, (params, seed) in cases.items():
+                if name in W_scaled and params in [case_parameters(sweep, v) for v in values]:
+                    scaled.setdefault(params[key], {})[seed] = W_scaled[name]
+            detail += ("; with W's window starting 0.3 s sqrt(g0/g) instead of 0.3 s: "
+                       + judge(sweep, scaled)[1].split(" over ")[0])
         verdicts[sweep] = verdict
-        L.append(f"## {sweep}: " + (statement if kind == "stiffness" else f"S12: {statement}"))
+        L.append(f"## {sweep}: " + (statement if statement.startswith("(not S12") else f"S12: {statement}"))
         L.append("")
         L.append(f"| {key} | " + " | ".join(f"W seed {s}" for s in SEEDS) + " | mean | +- |")
         L.append("|---|" + "---|" * (len(SEEDS) + 2))
@@ -316,7 +325,7 @@ def main():
         run_all(all_cases(args.only or list(SWEEPS)), args.jobs)
     # the table and plot: every sweep, from whatever runs are complete
     cases = all_cases(list(SWEEPS))
-    verdicts = report(cases, rates(cases), list(SWEEPS))
+    verdicts = report(cases, rates(cases), list(SWEEPS), rates(cases, scaled_start=True))
     for sweep, verdict in verdicts.items():
         print(f"{verdict} {sweep}")
     return 0 if all(v == "PASS" for v in verdicts.values()) else 1
