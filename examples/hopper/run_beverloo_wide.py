@@ -92,14 +92,6 @@ def analyse(seed, ratio):
             "record": hr.read_record(folder), "t": t, "m": m}
 
 
-def fit_of(rows):
-    """C, k (and their errors) of one set of holes, or None with fewer than two."""
-    if len(rows) < 2:
-        return None
-    Ds = np.array([D_of(r["ratio"]) for r in rows])
-    return rb.fit_beverloo(Ds, np.array([r["W"] for r in rows]))
-
-
 def toward_s12(value, default, s12):
     """The fraction of the default hopper's gap to S12's that the wide hopper closes."""
     return (value - default) / (s12 - default)

@@ -1,7 +1,8 @@
 """The hopper's analysis, on made-up data with known answers: Beverloo's fit recovers the C and k
 it was given, S12's flow rates fit to the numbers the README quotes, the steady-rate window
-reads the slope of a flow file, and run_s12_trends.py's verdicts say PASS, FAIL and WITHIN
-SCATTER where they should. And in.hopper, run tiny (a few seconds), hands the drivers'
+reads the slope of a flow file, run_s12_trends.py's verdicts say PASS, FAIL and WITHIN
+SCATTER where they should and its cases share the beds they should, and run_beverloo_wide.py's
+hopper meets Mankoc's conditions and reads its bed's height. And in.hopper, run tiny (a few seconds), hands the drivers'
 variables to its commands, and names the settled bed by them."""
 
 import re
@@ -18,6 +19,7 @@ import pkdtest
 sys.path.insert(0, str(pkdtest.ROOT / "examples" / "hopper"))
 import run_beverloo as rb  # noqa: E402
 import run_s12_trends as trends  # noqa: E402
+import run_beverloo_wide as wide  # noqa: E402
 
 # fill-to-fill offsets: three fills scattered by +-1 unit of the sweep's noise
 SPREAD = np.array([1.0, -1.0, 0.0])
@@ -127,6 +129,27 @@ def trend_cases_share_beds():
            "on the base beds"
 
 
+def wide_hopper_meets_mankoc():
+    """run_beverloo_wide's hopper meets Mankoc et al.'s width conditions for its largest hole,
+    reads the settled bed's top from the log, and measures C's and k's move as a fraction of
+    the way from the default hopper's values to S12's."""
+    width, largest = 2 * wide.RD, max(wide.RATIOS)
+    assert width > largest + 30 and width > 2.5 * largest, (width, largest)
+    folder = pkdtest.WORK / "hopper_wide_log"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "log.D0.1200").write_text(
+        "   Step          Time         Atoms         c_ke          c_ztop       f_floor[3]\n"
+        "     67872   2.3000304          80580   0.003643173    0.95393045    -2892.6345\n"
+        "Loop time of 2.04205e-05 on 2 procs for 0 steps with 80580 atoms\n")
+    top = wide.bed_height(str(folder), 0.12)
+    assert abs(top - 0.95393045 / rb.d) < 1e-9, top
+    assert wide.toward_s12(wide.DEFAULT_C, wide.DEFAULT_C, rb.S12_C) == 0.0
+    assert abs(wide.toward_s12(rb.S12_K, wide.DEFAULT_K, rb.S12_K) - 1.0) < 1e-12
+    half = 0.5 * (wide.DEFAULT_C + rb.S12_C)
+    assert abs(wide.toward_s12(half, wide.DEFAULT_C, rb.S12_C) - 0.5) < 1e-12
+    return f"width {width} d, bed top {top:.2f} d"
+
+
 def deck_takes_its_variables():
     work = pkdtest.WORK / "hopper_deck_variables"
     shutil.rmtree(work, ignore_errors=True)
@@ -162,5 +185,5 @@ def deck_takes_its_variables():
 
 if __name__ == "__main__":
     pkdtest.main([beverloo_fit_recovers_c_and_k, s12_flow_rates_fit, steady_rate_reads_the_slope,
-                  trend_cases_share_beds,
+                  trend_cases_share_beds, wide_hopper_meets_mankoc,
                   trend_verdicts, deck_takes_its_variables])
