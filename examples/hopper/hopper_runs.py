@@ -89,6 +89,11 @@ def loop_times(folder, D):
     return fill, discharge
 
 
+def core_us_per_grain_step(part, ranks):
+    """The CPU cost of a part of loop_times: core-microseconds per grain-step."""
+    return part[0] * ranks / max(part[2], 1) * 1e6
+
+
 def mean_and_error(values):
     """Mean and standard error of the mean (nan for one value)."""
     v = np.asarray(values, dtype=float)

@@ -119,10 +119,10 @@ def report(results):
         rec = r["record"]
         ranks = rec["ranks"]
         filled = rec.get("filled_here")
-        fill_cost = (f"{r['fill'][0] * ranks / max(r['fill'][2], 1) * 1e6:.3f} "
+        fill_cost = (f"{hr.core_us_per_grain_step(r['fill'], ranks):.3f} "
                      f"({r['fill'][3]:.0f}%)") if filled else "-"
         fill_min = f"{r['fill'][0] / 60:.1f}" if filled else "-"
-        discharge_cost = r["discharge"][0] * ranks / max(r["discharge"][2], 1) * 1e6
+        discharge_cost = hr.core_us_per_grain_step(r["discharge"], ranks)
         L.append(f"| {r['seed']} | {r['ratio']} | {r['N0']} | {r['bed_d']:.1f} | {r['W']:.3f} "
                  f"| {r['dW']:.3f} | {r['W'] / rb.GRAIN_MASS:.0f} "
                  f"| {r['window'][0]:.2f}-{r['window'][1]:.2f} "

@@ -135,8 +135,8 @@ def report(results):
         fill_min = r["fill"][0] / 60 if rec.get("filled_here") else float("nan")
         # CPU cost: core-microseconds per grain-step (the discharge's grains: the mean of its
         # first and last count)
-        cost = r["fill"][0] * rec["ranks"] / max(r["fill"][2], 1) * 1e6
-        cost_discharge = r["discharge"][0] * rec["ranks"] / max(r["discharge"][2], 1) * 1e6
+        cost = hr.core_us_per_grain_step(r["fill"], rec["ranks"])
+        cost_discharge = hr.core_us_per_grain_step(r["discharge"], rec["ranks"])
         fill_cost = "-" if np.isnan(fill_min) else f"{cost:.3f} ({r['fill'][3]:.0f}%)"
         L.append(f"| {r['name']} | {kn:.0e} | tau/{hfac} = {h * 1e6:.1f} us | {Hd} | {r['N0']} "
                  f"| {r['W']:.2f} | {r['dW']:.2f} | {r['W'] / GRAIN_MASS:.0f} "
