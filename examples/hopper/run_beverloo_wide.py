@@ -143,8 +143,9 @@ def report(results):
               "|---|---|---|---|---|---|---|"]
         fitted = rb.beverloo(Ds, C, k)
         for j, q in enumerate(RATIOS):
-            err = W[:, j].std(ddof=1) / np.sqrt(len(seeds)) if len(seeds) > 1 else float("nan")
-            L.append(f"| {q} | {Wm[j]:.3f} | {err:.3f} | "
+            err = (f"{W[:, j].std(ddof=1) / np.sqrt(len(seeds)):.3f}" if len(seeds) > 1
+                   else "- (one fill)")
+            L.append(f"| {q} | {Wm[j]:.3f} | {err} | "
                      + ", ".join(f"{w:.3f}" for w in W[:, j])
                      + f" | {fitted[j]:.3f} | {(Wm[j] / fitted[j] - 1) * 100:+.1f}% "
                      f"| {rb.beverloo(Ds[j], rb.S12_C, rb.S12_K):.3f} |")
@@ -187,6 +188,8 @@ def report(results):
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.3))
     for s in SEEDS:
         have = [q for q in RATIOS if (s, q) in by]
+        if not have:
+            continue
         ax.plot(have, [by[(s, q)]["W"] for q in have], "o", ms=4, label=f"fill {s}")
     if seeds:
         Dl = np.linspace(5, 13, 100) * rb.d
