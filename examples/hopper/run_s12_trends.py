@@ -251,7 +251,10 @@ def report(cases, W, sweeps, W_scaled):
                  f"{', '.join(sorted({r['commit'] for r in records}))}.")
         L.append("")
     verdicts = {}
-    fig, axes = plt.subplots(1, len(sweeps), figsize=(4 * len(sweeps), 3.6), squeeze=False)
+    columns = (len(sweeps) + 1) // 2          # two rows of panels
+    fig, axes = plt.subplots(2, columns, figsize=(4 * columns, 7.2), squeeze=False)
+    for ax in axes.flat[len(sweeps):]:
+        ax.set_visible(False)
     tables = {}
     for sweep in sweeps:
         key, values = SWEEPS[sweep][:2]
@@ -259,7 +262,7 @@ def report(cases, W, sweeps, W_scaled):
         for name, (params, seed) in cases.items():
             if name in W and params in [case_parameters(sweep, v) for v in values]:
                 table.setdefault(params[key], {})[seed] = W[name]
-    for ax, sweep in zip(axes[0], sweeps):
+    for ax, sweep in zip(axes.flat, sweeps):
         key, values, statement, kind = SWEEPS[sweep]
         table = tables[sweep]
         verdict, detail = judge(sweep, table, tables)
