@@ -235,6 +235,16 @@ def judge(sweep, table, tables=None):
         f" (little: under {LITTLE * 100:.0f}%)"
 
 
+def sweep_table(cases, W, sweep):
+    """table[value][seed] = W of the sweep's complete cases."""
+    key, values = SWEEPS[sweep][:2]
+    table = {}
+    for name, (params, seed) in cases.items():
+        if name in W and params in [case_parameters(sweep, v) for v in values]:
+            table.setdefault(params[key], {})[seed] = W[name]
+    return table
+
+
 def report(cases, W, sweeps, W_scaled):
     L = ["# S12's hopper trends",
          "",
@@ -255,22 +265,13 @@ def report(cases, W, sweeps, W_scaled):
     fig, axes = plt.subplots(2, columns, figsize=(4 * columns, 7.2), squeeze=False)
     for ax in axes.flat[len(sweeps):]:
         ax.set_visible(False)
-    tables = {}
-    for sweep in sweeps:
-        key, values = SWEEPS[sweep][:2]
-        table = tables.setdefault(sweep, {})
-        for name, (params, seed) in cases.items():
-            if name in W and params in [case_parameters(sweep, v) for v in values]:
-                table.setdefault(params[key], {})[seed] = W[name]
+    tables = {sweep: sweep_table(cases, W, sweep) for sweep in sweeps}
     for ax, sweep in zip(axes.flat, sweeps):
         key, values, statement, kind = SWEEPS[sweep]
         table = tables[sweep]
         verdict, detail = judge(sweep, table, tables)
         if kind == "exponent":      # does the window's start, not scaled with g, matter?
-            scaled = {}
-            for name, (params, seed) in cases.items():
-                if name in W_scaled and params in [case_parameters(sweep, v) for v in values]:
-                    scaled.setdefault(params[key], {})[seed] = W_scaled[name]
+            scaled = sweep_table(cases, W_scaled, sweep)
             detail += ("; with W's window starting 0.3 s sqrt(g0/g) instead of 0.3 s: "
                        + judge(sweep, scaled)[1].split(" over ")[0])
         verdicts[sweep] = verdict
