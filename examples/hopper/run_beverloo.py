@@ -97,6 +97,14 @@ def steady_rate(D, out=None, start_fraction=0.05, start_time=0.3):
     return p[0], np.sqrt(cov[0, 0]), t[sel][0], t[sel][-1], int(n[sel][-1] - n[sel][0]), n0
 
 
+def c_with_k(Ds, W, k):
+    """Beverloo's C with k held fixed (least squares in W^(2/5)): to compare with S12's C at
+    S12's k."""
+    y = W ** 0.4
+    a = np.sum(y * (Ds - k * d)) / np.sum((Ds - k * d) ** 2)
+    return a ** 2.5 / (rho * np.sqrt(g))
+
+
 def fit_beverloo(Ds, W):
     """Beverloo's C and k from the holes' W, with their uncertainties (None for two holes).
 
@@ -249,11 +257,7 @@ def main():
                    f"largest {np.max(np.abs(res)) * 100:.1f}%.")
     summary += (f"  S12's W fitted so: C = {S12_C:.3f}, k = {S12_K:.2f} (as recorded, in the bulk "
                 f"density's convention: C = {S12_RECORDED_C}, k = {S12_RECORDED_K}).")
-    # for comparison with S12: C with k held at S12's (least squares in W^(2/5))
-    y = W ** 0.4
-    a_k = np.sum(y * (Ds - S12_K * d)) / np.sum((Ds - S12_K * d) ** 2)
-    C_k = a_k ** 2.5 / (rho * np.sqrt(g))
-    summary += f"  With k held at S12's {S12_K:.2f}: C = {C_k:.3f}."
+    summary += f"  With k held at S12's {S12_K:.2f}: C = {c_with_k(Ds, W, S12_K):.3f}."
     if len(folders) > 1:
         summary += (f"  W: the mean of {len(folders)} fills (seeds {', '.join(map(str, seeds))}; "
                     "+- their standard error; window and grains: the first fill's); per fill: "

@@ -168,10 +168,8 @@ def report(results):
                  f"{toward_s12(C, DEFAULT_C, rb.S12_C) * 100:.0f}% and k "
                  f"{toward_s12(k, DEFAULT_K, rb.S12_K) * 100:.0f}% of the way from the default "
                  "hopper's to S12's (0%: no move, 100%: S12's, negative: away).")
-        y = Wm ** 0.4
-        a_k = np.sum(y * (Ds - rb.S12_K * rb.d)) / np.sum((Ds - rb.S12_K * rb.d) ** 2)
         L.append(f"* With k held at S12's {rb.S12_K:.2f}: C = "
-                 f"{a_k ** 2.5 / (rb.rho * np.sqrt(rb.g)):.3f}.")
+                 f"{rb.c_with_k(Ds, Wm, rb.S12_K):.3f}.")
         beds = [by[(s, RATIOS[0])]["bed_d"] for s in seeds]
         L.append(f"* Bed heights {', '.join(f'{b:.1f}' for b in beds)} d against the width "
                  f"{2 * RD} d: " + ("higher, as Mankoc et al. ask." if min(beds) > 2 * RD
