@@ -3,8 +3,8 @@
 S12 (the hopper section) state: W grows as g^0.55; W falls as mu_s goes 0 -> 0.8; W depends
 little on eps_n at low C_t; mu_r = mu_t = 0.5 slows the flow; the results are insensitive to h
 from 0.75 to 6 us.  And, not S12's, why g's exponent is what it is (the kn sweep: STIFFNESS_NOTE
-below).  This script runs each at the default hopper of examples/hopper (radius 7 d,
-lattice 36 d, 3131 grains) through one hole, D = 6.25 d, with S12's contact (kt = 2.29/8 kn,
+below), and g's exponent again at S12's own kn 8e4 (gkn).  This script runs each at the
+default hopper of examples/hopper (radius 7 d, lattice 36 d, 3131 grains) through one hole, D = 6.25 d, with S12's contact (kt = 2.29/8 kn,
 et 0.9295, en 0.8, mus 0.2, walls as the grains) at kn 2e4 and h = tau/30 unless a sweep varies
 them, one fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the
 packing) except h: the h sweep discharges the base beds with another step, so its differences
@@ -54,6 +54,7 @@ BASE = {"kn": 2.0e4, "kt": 2.29e4 / 8.0e4 * 2.0e4, "et": 0.9295, "en": 0.8, "mus
 SIGNIFICANT = 2.0
 LITTLE = 0.05
 S12_G_EXPONENT = 0.55
+S12_KN = 8.0e4
 
 # sweep: (what varies, its values, S12's statement, kind of verdict)
 SWEEPS = {
@@ -69,6 +70,8 @@ SWEEPS = {
     "gbed": ("g", [G / 4, G / 2, G],
              "(not S12's) W grows as g^0.55 if every bed settles at g and only the discharge "
              "changes g", "exponent"),
+    # S12's own kn (their trends' stiffness) for the g sweep: the kn sweep's runs at g serve
+    "gkn": ("g", [G / 4, G / 2, G], "W grows as g^0.55, at S12's kn 8e4", "exponent"),
 }
 # STIFFNESS_NOTE: the deck scales its fill and settling with g (stages as 1/sqrt(g), drag as sqrt(g)) and its
 # step with the contact time, so that W = sqrt(g) F(K) with K = kn d / (m g), the spring's
@@ -84,8 +87,10 @@ def case_parameters(sweep, value):
     p[key] = value
     if key == "mur":
         p["mut"] = value        # S12 vary rolling and twisting friction together
-    if key == "kn":
-        p["kt"] = BASE["kt"] / BASE["kn"] * value     # S12's kt/kn
+    if sweep == "gkn":
+        p["kn"] = S12_KN
+    if key == "kn" or sweep == "gkn":
+        p["kt"] = BASE["kt"] / BASE["kn"] * p["kn"]     # S12's kt/kn
     if sweep == "gbed" and value != G:
         p["gfill"] = G
     return p

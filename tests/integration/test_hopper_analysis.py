@@ -125,6 +125,11 @@ def trend_cases_share_beds():
     assert trends.deck_variables(low, 4821)["tdis"] == "6", trends.deck_variables(low, 4821)
     assert "g2.4525.s4821" in cases and trends.fills_own_bed("g2.4525.s4821",
                                                              *cases["g2.4525.s4821"])
+    # the g sweep at S12's kn: S12's kt/kn, its own beds, and its g = 9.81 case the kn sweep's
+    stiff_low = cases["g2.4525.kn80000.kt22900.s4821"][0]
+    assert (stiff_low["kn"], stiff_low["kt"], stiff_low["g"]) == (8e4, 2.29e4, trends.G / 4)
+    assert trends.case_name(trends.case_parameters("gkn", trends.G), 4821) == \
+        trends.case_name(trends.case_parameters("kn", 4 * trends.BASE["kn"]), 4821)
     return f"{len(cases)} cases, {sum(not trends.fills_own_bed(n, *c) for n, c in cases.items())} " \
            "on the base beds"
 
