@@ -442,11 +442,12 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
           EXPECT_EQ(a.slot, e.slot) << k;
           for (int c = 0; c < 3; c++) EXPECT_EQ(a.rho[c], e.rho[c]) << k;
         }
-        // every block but the last is at least kLanes long; none beyond the batch's room
+        // every block but the last is kLanes long (whole vectors: no lane padded), the last
+        // no longer
         for (size_t n = 0; n < r.block_sizes.size(); n++) {
-          EXPECT_LE(r.block_sizes[n], SsdemBatch::kCapacity);
+          EXPECT_LE(r.block_sizes[n], SsdemBatch::kLanes);
           if (n + 1 < r.block_sizes.size()) {
-            EXPECT_GE(r.block_sizes[n], SsdemBatch::kLanes);
+            EXPECT_EQ(r.block_sizes[n], SsdemBatch::kLanes);
           }
           EXPECT_GT(r.block_sizes[n], 0);
         }

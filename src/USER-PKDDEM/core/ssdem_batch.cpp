@@ -7,9 +7,14 @@
 #include <type_traits>
 #include <utility>
 
+#include <cstring>
+
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
 #define PKDDEM_SCAN_AVX512 1
+#elif defined(__AVX2__)
+#include <immintrin.h>
+#define PKDDEM_SCAN_AVX2 1
 #endif
 
 #ifndef PKDDEM_BATCH_ISA
@@ -176,14 +181,23 @@ PKDDEM_HOT_INLINE void give_slot(const SsdemScanArrays &a, int entry)
   a.slots[slot] = SsdemHistory();
 }
 
-// Hands the block to the sink once it holds kLanes pairs or more; returns the lanes in use.
+// Hands the block's first kLanes pairs to the sink once it holds that many; the pairs listed
+// past them (a vectorised scan lists several at once) then start the next block, so that every
+// block but the last is whole vectors, with no padded lanes to evaluate. Returns the lanes in
+// use.
 PKDDEM_HOT_INLINE int hand_over_if_full(SsdemBatch &b, int lanes, SsdemBatchSink sink,
                                         void *context)
 {
   if (lanes < SsdemBatch::kLanes) return lanes;
-  b.size = lanes;
+  b.size = SsdemBatch::kLanes;
   sink(context, b);
-  return 0;
+  const int carried = lanes - SsdemBatch::kLanes;
+  for (int k = 0; k < carried; k++) {
+    const int from = SsdemBatch::kLanes + k;
+    b.set(k, lane(b.rho, from), b.first[from], b.second[from], b.second_is_p[from] != 0,
+          b.param[from], b.slot[from]);
+  }
+  return carried;
 }
 
 // One pair at a time, without branching on which pairs touch (a branch mispredicted on a good
@@ -338,6 +352,150 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
 }
 #endif
 
+#if PKDDEM_SCAN_AVX2
+// Four pairs at a time, as scan_avx512 does eight: AVX2 has no compress instruction, so a
+// table of permutations, one per pattern of overlapping lanes, moves those lanes to the front.
+struct CompressTable {
+  int doubles[16][8];    // for 64-bit values: the 32-bit halves of the kept lanes, in order
+  int ints[16][8];       // for 32-bit values in the low 4 lanes: the kept lanes, in order
+  unsigned bytes[16];    // a 1 byte in each kept lane (the touching flags of four entries)
+  constexpr CompressTable() : doubles(), ints(), bytes()
+  {
+    for (int m = 0; m < 16; m++) {
+      int kept = 0;
+      for (int l = 0; l < 4; l++) {
+        if (!(m >> l & 1)) continue;
+        doubles[m][2 * kept] = 2 * l;
+        doubles[m][2 * kept + 1] = 2 * l + 1;
+        ints[m][kept++] = l;
+        bytes[m] |= 1u << (8 * l);
+      }
+    }
+  }
+};
+constexpr CompressTable kCompress{};
+
+PKDDEM_HOT_INLINE __m256d compress(__m256d v, __m256i doubles)
+{
+  return _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), doubles));
+}
+
+PKDDEM_HOT_INLINE __m128i compress(__m128i v, __m256i ints)
+{
+  return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), ints));
+}
+
+template <class Id>
+PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jnum,
+                                const SsdemNeighborList &list, const SsdemScanArrays &a,
+                                const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
+                                void *context)
+{
+  const bool history = a.first_entry != nullptr;
+  const __m256d xi = _mm256_set1_pd(p.x), yi = _mm256_set1_pd(p.y), zi = _mm256_set1_pd(p.z);
+  const __m256d radi = _mm256_set1_pd(p.radius);
+  const __m128i index_mask = _mm_set1_epi32(list.index_mask);
+  const __m128i iota = _mm_setr_epi32(0, 1, 2, 3);
+  for (int jj = 0; jj < jnum; jj += 4) {
+    const int live_count = jnum - jj < 4 ? jnum - jj : 4;
+    const unsigned live = (1u << live_count) - 1;
+    const __m128i live_lanes = _mm_cmplt_epi32(iota, _mm_set1_epi32(live_count));
+    // (the lanes past the list read particle 0: j is 0 there)
+    const __m128i j = _mm_and_si128(_mm_maskload_epi32(jlist + jj, live_lanes), index_mask);
+    alignas(16) int at[4];
+    _mm_store_si128(reinterpret_cast<__m128i *>(at), j);
+#if PKDDEM_BATCH_GATHER
+    // (from zeros, under an all-lanes mask: the plain gather starts from an "undefined"
+    // vector GCC 12 warns of)
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    const __m128i j3 = _mm_add_epi32(j, _mm_add_epi32(j, j));
+    const __m256d xj = _mm256_mask_i32gather_pd(zero, a.x, j3, all, 8);
+    const __m256d yj = _mm256_mask_i32gather_pd(zero, a.x + 1, j3, all, 8);
+    const __m256d zj = _mm256_mask_i32gather_pd(zero, a.x + 2, j3, all, 8);
+    const __m256d radj = _mm256_mask_i32gather_pd(zero, a.radius, j, all, 8);
+#else
+    // rows (x, y, z, 0) of the four neighbors (masked: nothing read past particle j),
+    // transposed
+    const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
+    const __m256d r0 = _mm256_maskload_pd(a.x + 3 * at[0], xyz);
+    const __m256d r1 = _mm256_maskload_pd(a.x + 3 * at[1], xyz);
+    const __m256d r2 = _mm256_maskload_pd(a.x + 3 * at[2], xyz);
+    const __m256d r3 = _mm256_maskload_pd(a.x + 3 * at[3], xyz);
+    const __m256d xz01 = _mm256_unpacklo_pd(r0, r1), y01 = _mm256_unpackhi_pd(r0, r1);
+    const __m256d xz23 = _mm256_unpacklo_pd(r2, r3), y23 = _mm256_unpackhi_pd(r2, r3);
+    const __m256d xj = _mm256_permute2f128_pd(xz01, xz23, 0x20);
+    const __m256d yj = _mm256_permute2f128_pd(y01, y23, 0x20);
+    const __m256d zj = _mm256_permute2f128_pd(xz01, xz23, 0x31);
+    const __m256d radj =
+        _mm256_setr_pd(a.radius[at[0]], a.radius[at[1]], a.radius[at[2]], a.radius[at[3]]);
+#endif
+    const __m256d delx = _mm256_sub_pd(xj, xi);
+    const __m256d dely = _mm256_sub_pd(yj, yi);
+    const __m256d delz = _mm256_sub_pd(zj, zi);
+    const __m256d rsq = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(delx, delx), _mm256_mul_pd(dely, dely)),
+        _mm256_mul_pd(delz, delz));
+    const __m256d radsum = _mm256_add_pd(radi, radj);
+    const unsigned touch = static_cast<unsigned>(_mm256_movemask_pd(
+                               _mm256_cmp_pd(rsq, _mm256_mul_pd(radsum, radsum), _CMP_LT_OQ))) &
+        live;
+    __m128i slots = _mm_add_epi32(iota, _mm_set1_epi32(jj));
+    if (history) {
+      const int entry = p.first_entry + jj;
+      unsigned char *flags = a.touching + entry;
+      unsigned was = 0;
+      if (live_count == 4) {
+        unsigned four;
+        std::memcpy(&four, flags, 4);
+        was = ~static_cast<unsigned>(_mm_movemask_epi8(
+                  _mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(four)), _mm_setzero_si128()))) &
+            0xF;
+        four = kCompress.bytes[touch];
+        std::memcpy(flags, &four, 4);
+      } else {
+        for (int k = 0; k < live_count; k++) {
+          was |= (flags[k] != 0) << k;
+          flags[k] = touch >> k & 1;
+        }
+      }
+      for (unsigned ended = was & ~touch; ended; ended &= ended - 1)
+        a.slots[a.slot_of[entry + __builtin_ctz(ended)]] = SsdemHistory();
+      slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
+      unsigned fresh = touch &
+          static_cast<unsigned>(_mm_movemask_ps(
+              _mm_castsi128_ps(_mm_cmplt_epi32(slots, _mm_setzero_si128()))));
+      if (fresh) {    // (rare: new contacts)
+        for (; fresh; fresh &= fresh - 1) give_slot(a, entry + __builtin_ctz(fresh));
+        slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
+      }
+    }
+    const __m128i param = _mm_add_epi32(
+        _mm_setr_epi32(a.type[at[0]], a.type[at[1]], a.type[at[2]], a.type[at[3]]),
+        _mm_set1_epi32(p.param_row));
+    const __m128i second_p = _mm_setr_epi32(id[at[0]] < p.id, id[at[1]] < p.id,
+                                            id[at[2]] < p.id, id[at[3]] < p.id);
+    const __m256i doubles = _mm256_loadu_si256(
+        reinterpret_cast<const __m256i *>(kCompress.doubles[touch]));
+    const __m256i ints =
+        _mm256_loadu_si256(reinterpret_cast<const __m256i *>(kCompress.ints[touch]));
+    _mm256_storeu_pd(&b.rho[0][lanes], compress(delx, doubles));
+    _mm256_storeu_pd(&b.rho[1][lanes], compress(dely, doubles));
+    _mm256_storeu_pd(&b.rho[2][lanes], compress(delz, doubles));
+    auto store = [&](int *to, __m128i values) {
+      _mm_storeu_si128(reinterpret_cast<__m128i *>(to), compress(values, ints));
+    };
+    _mm_storeu_si128(reinterpret_cast<__m128i *>(&b.first[lanes]), _mm_set1_epi32(p.i));
+    store(&b.second[lanes], j);
+    store(&b.second_is_p[lanes], second_p);
+    store(&b.param[lanes], param);
+    store(&b.slot[lanes], slots);
+    lanes = hand_over_if_full(b, lanes + __builtin_popcount(touch), sink, context);
+  }
+  return lanes;
+}
+#endif
+
 template <class Id>
 void scan_list(const SsdemNeighborList &list, const SsdemScanArrays &a, const Id *id,
                SsdemBatch &b, SsdemBatchSink sink, void *context)
@@ -349,6 +507,8 @@ void scan_list(const SsdemNeighborList &list, const SsdemScanArrays &a, const Id
     const int jnum = list.numneigh[p.i];
 #if PKDDEM_SCAN_AVX512
     lanes = scan_avx512(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+#elif PKDDEM_SCAN_AVX2
+    lanes = scan_avx2(p, jlist, jnum, list, a, id, b, lanes, sink, context);
 #else
     lanes = scan_scalar(p, jlist, jnum, list, a, id, b, lanes, sink, context);
 #endif

@@ -179,8 +179,8 @@ struct SsdemScanArrays {
 using SsdemBatchSink = void (*)(void *context, SsdemBatch &batch);
 
 // Lists the list's overlapping pairs in batch, in the list's order (first: ilist[ii]), and
-// hands the batch to sink each time it holds at least kLanes pairs, and at the end if it holds
-// any. A contact that has ended since the last scan gets its history slot cleared.
+// hands the batch to sink with kLanes pairs each time it holds that many (the pairs listed
+// past them start the next block), and at the end with the rest, if any. A contact that has ended since the last scan gets its history slot cleared.
 void ssdem_batch_scan(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
                       SsdemBatch &batch, SsdemBatchSink sink, void *context);
 
