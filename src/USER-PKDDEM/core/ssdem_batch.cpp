@@ -181,6 +181,19 @@ PKDDEM_HOT_INLINE void give_slot(const SsdemScanArrays &a, int entry)
   a.slots[slot] = SsdemHistory();
 }
 
+// For a vector scan's entries entry + k, k the set bits: the contacts that have ended (their
+// slots emptied), and the first contacts (each the next free slot, in the list's order).
+PKDDEM_HOT_INLINE void end_contacts(const SsdemScanArrays &a, int entry, unsigned ended)
+{
+  for (; ended; ended &= ended - 1)
+    a.slots[a.slot_of[entry + __builtin_ctz(ended)]] = SsdemHistory();
+}
+
+PKDDEM_HOT_INLINE void start_contacts(const SsdemScanArrays &a, int entry, unsigned fresh)
+{
+  for (; fresh; fresh &= fresh - 1) give_slot(a, entry + __builtin_ctz(fresh));
+}
+
 // Hands the block's first kLanes pairs to the sink once it holds that many; the pairs listed
 // past them (a vectorised scan lists several at once) then start the next block, so that every
 // block but the last is whole vectors, with no padded lanes to evaluate. Returns the lanes in
@@ -319,14 +332,12 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
       const int entry = p.first_entry + jj;
       unsigned char *flags = a.touching + entry;
       const __m128i was = _mm_maskz_loadu_epi8(live, flags);
-      unsigned ended = _mm_test_epi8_mask(was, was) & live & ~touch;
-      for (; ended; ended &= ended - 1)
-        a.slots[a.slot_of[entry + __builtin_ctz(ended)]] = SsdemHistory();
+      end_contacts(a, entry, _mm_test_epi8_mask(was, was) & live & ~touch);
       _mm_mask_storeu_epi8(flags, live, _mm_maskz_mov_epi8(touch, _mm_set1_epi8(1)));
       slots = _mm256_maskz_loadu_epi32(live, a.slot_of + entry);
-      unsigned fresh = _mm256_mask_cmplt_epi32_mask(touch, slots, _mm256_setzero_si256());
+      const unsigned fresh = _mm256_mask_cmplt_epi32_mask(touch, slots, _mm256_setzero_si256());
       if (fresh) {    // (rare: new contacts)
-        for (; fresh; fresh &= fresh - 1) give_slot(a, entry + __builtin_ctz(fresh));
+        start_contacts(a, entry, fresh);
         slots = _mm256_maskz_loadu_epi32(live, a.slot_of + entry);
       }
     }
@@ -459,14 +470,13 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
           flags[k] = touch >> k & 1;
         }
       }
-      for (unsigned ended = was & ~touch; ended; ended &= ended - 1)
-        a.slots[a.slot_of[entry + __builtin_ctz(ended)]] = SsdemHistory();
+      end_contacts(a, entry, was & ~touch);
       slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
-      unsigned fresh = touch &
+      const unsigned fresh = touch &
           static_cast<unsigned>(_mm_movemask_ps(
               _mm_castsi128_ps(_mm_cmplt_epi32(slots, _mm_setzero_si128()))));
       if (fresh) {    // (rare: new contacts)
-        for (; fresh; fresh &= fresh - 1) give_slot(a, entry + __builtin_ctz(fresh));
+        start_contacts(a, entry, fresh);
         slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
       }
     }
