@@ -4,9 +4,9 @@ S12 (the hopper section) state: W grows as g^0.55; W falls as mu_s goes 0 -> 0.8
 little on eps_n at low C_t; mu_r = mu_t = 0.5 slows the flow; the results are insensitive to h
 from 0.75 to 6 us.  And, not S12's, why g's exponent is what it is (the kn sweep: STIFFNESS_NOTE
 below), and g's exponent again at S12's own kn 8e4 (gkn).  This script runs each at the
-default hopper of examples/hopper (radius 7 d, lattice 36 d, 3131 grains) through one hole, D = 6.25 d, with S12's contact (kt = 2.29/8 kn,
-et 0.9295, en 0.8, mus 0.2, walls as the grains) at kn 2e4 and h = tau/30 unless a sweep varies
-them, one fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the
+default hopper of examples/hopper (radius 7 d, lattice 36 d, 3131 grains) through one hole,
+D = 6.25 d, with S12's contact (kt = 2.29/8 kn, et 0.9295, en 0.8, mus 0.2, walls as the
+grains) at kn 2e4 and h = tau/30 unless a sweep varies them, one fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the
 packing) except h: the h sweep discharges the base beds with another step, so its differences
 are those of the integration alone.
 

@@ -4,10 +4,9 @@
 // multiply-adds: its results equal ssdem_contact's, bit for bit, on every CPU.
 #include "ssdem_batch.h"
 
+#include <cstring>
 #include <type_traits>
 #include <utility>
-
-#include <cstring>
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
@@ -70,9 +69,7 @@ int pad_to_vectors(SsdemBatch &b)
 {
   const int lanes = (b.size + kVectorLanes - 1) / kVectorLanes * kVectorLanes;
   const int last = b.size - 1;
-  for (int k = b.size; k < lanes; k++)
-    b.set(k, lane(b.rho, last), b.first[last], b.second[last], b.second_is_p[last] != 0,
-          b.param[last], b.slot[last]);
+  for (int k = b.size; k < lanes; k++) b.copy_pair(last, k);
   return lanes;
 }
 
@@ -205,11 +202,7 @@ PKDDEM_HOT_INLINE int hand_over_if_full(SsdemBatch &b, int lanes, SsdemBatchSink
   b.size = SsdemBatch::kLanes;
   sink(context, b);
   const int carried = lanes - SsdemBatch::kLanes;
-  for (int k = 0; k < carried; k++) {
-    const int from = SsdemBatch::kLanes + k;
-    b.set(k, lane(b.rho, from), b.first[from], b.second[from], b.second_is_p[from] != 0,
-          b.param[from], b.slot[from]);
-  }
+  for (int k = 0; k < carried; k++) b.copy_pair(SsdemBatch::kLanes + k, k);
   return carried;
 }
 

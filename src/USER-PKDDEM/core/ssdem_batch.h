@@ -98,6 +98,12 @@ struct SsdemBatch {
     param[k] = param_index;
     slot[k] = history_slot;
   }
+  // Copies lane `from`'s pair (its inputs) into lane `to`.
+  void copy_pair(int from, int to)
+  {
+    set(to, lane(rho, from), first[from], second[from], second_is_p[from] != 0, param[from],
+        slot[from]);
+  }
   // Appends a pair; returns its lane.
   int add(const Vec3 &rho_12, int i1, int i2, bool second_p, int param_index, int history_slot)
   {
