@@ -3,12 +3,13 @@
 S12 (the hopper section) state: W grows as g^0.55; W falls as mu_s goes 0 -> 0.8; W depends
 little on eps_n at low C_t; mu_r = mu_t = 0.5 slows the flow; the results are insensitive to h
 from 0.75 to 6 us.  And, not S12's, why g's exponent is what it is (the kn sweep: STIFFNESS_NOTE
-below), and g's exponent again at S12's own kn 8e4 (gkn).  This script runs each at the
-default hopper of examples/hopper (radius 7 d, lattice 36 d, 3131 grains) through one hole,
-D = 6.25 d, with S12's contact (kt = 2.29/8 kn, et 0.9295, en 0.8, mus 0.2, walls as the
-grains) at kn 2e4 and h = tau/30 unless a sweep varies them, one fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the
-packing) except h: the h sweep discharges the base beds with another step, so its differences
-are those of the integration alone.
+below), and g's exponent again at S12's own kn 8e4 (gkn) with the kn test there (knS12).
+This script runs each at the default hopper of examples/hopper (radius 7 d, lattice 36 d,
+3131 grains) through one hole, D = 6.25 d, with S12's contact (kt = 2.29/8 kn, et 0.9295,
+en 0.8, mus 0.2, walls as the grains) at kn 2e4 and h = tau/30 unless a sweep varies them, one
+fill per seed.  Every value of a sweep fills its own beds (the contact and g shape the packing)
+except h: the h sweep discharges the base beds with another step, so its differences are
+those of the integration alone.
 
 Verdicts, per sweep, from the W of each fill (a difference is taken fill by fill, seed with
 seed, and its standard error is the fills' scatter; SIGNIFICANT = 2 standard errors):
@@ -72,7 +73,13 @@ SWEEPS = {
              "changes g", "exponent"),
     # S12's own kn (their trends' stiffness) for the g sweep: the kn sweep's runs at g serve
     "gkn": ("g", [G / 4, G / 2, G], "W grows as g^0.55, at S12's kn 8e4", "exponent"),
+    # the kn sweep's test at S12's kn, against gkn's g/4 (its kn 8e4 runs are gkn's at g)
+    "knS12": ("kn", [S12_KN, 4 * S12_KN],
+              "(not S12's) W(g, 4 kn) = 2 W(g/4, kn) at S12's kn 8e4, and g's exponent = "
+              "1/2 - dlnW/dln kn", "stiffness"),
 }
+# a stiffness sweep's g sweep: the one whose g/4 runs are at its lower kn
+STIFFNESS_AGAINST = {"kn": "g", "knS12": "gkn"}
 # STIFFNESS_NOTE: the deck scales its fill and settling with g (stages as 1/sqrt(g), drag as sqrt(g)) and its
 # step with the contact time, so that W = sqrt(g) F(K) with K = kn d / (m g), the spring's
 # force at one diameter's overlap over a grain's weight, the one other group that changes with
@@ -172,9 +179,10 @@ def zscore(mean, se):
     return 0.0 if mean == 0 else float(np.copysign(np.inf, mean))
 
 
-def judge_stiffness(table, g_table):
-    """The scaling W(g, 4 kn) = 2 W(g/4, kn), fill by fill, and the g exponent it predicts."""
-    kn, kn4 = SWEEPS["kn"][1]
+def judge_stiffness(values, table, g_table):
+    """The scaling W(g, 4 kn) = 2 W(g/4, kn), fill by fill, and the g exponent it predicts
+    (values: kn and 4 kn; g_table: the g sweep at kn)."""
+    kn, kn4 = values
     seeds = [s for s in SEEDS if s in table.get(kn, {}) and s in table.get(kn4, {})
              and s in g_table.get(G / 4, {})]
     if len(seeds) < 2:
@@ -196,11 +204,11 @@ def judge_stiffness(table, g_table):
 
 
 def judge(sweep, table, tables=None):
-    """Verdict and detail for one sweep; table[value][seed] = W (tables: every sweep's, for the
-    kn sweep, which is judged against the g sweep's)."""
+    """Verdict and detail for one sweep; table[value][seed] = W (tables: every sweep's, for a
+    stiffness sweep, which is judged against its g sweep's: STIFFNESS_AGAINST)."""
     key, values, statement, kind = SWEEPS[sweep]
     if kind == "stiffness":
-        return judge_stiffness(table, (tables or {}).get("g", {}))
+        return judge_stiffness(values, table, (tables or {}).get(STIFFNESS_AGAINST[sweep], {}))
     seeds = [s for s in SEEDS if all(s in table.get(v, {}) for v in values)]
     if len(seeds) < 2:
         return "NOT RUN", f"{len(seeds)} complete fills of the {len(SEEDS)} (2 at least)"
@@ -306,9 +314,10 @@ def report(cases, W, sweeps, W_scaled):
             ref = means[-1] * (np.array(values) / values[-1]) ** S12_G_EXPONENT
             ax.plot(values, ref, "k--", label="g^0.55 (S12)")
             ax.legend(fontsize=8)
-        if kind == "stiffness" and G / 4 in tables.get("g", {}):
-            low_g = [2 * w for w in tables["g"][G / 4].values()]
-            ax.plot([values[-1]] * len(low_g), low_g, "kx", label="2 W(g/4, kn 2e4)")
+        against = tables.get(STIFFNESS_AGAINST.get(sweep), {})
+        if kind == "stiffness" and G / 4 in against:
+            low_g = [2 * w for w in against[G / 4].values()]
+            ax.plot([values[-1]] * len(low_g), low_g, "kx", label=f"2 W(g/4, kn {values[0]:g})")
             ax.set_xscale("log")
             ax.legend(fontsize=8)
         ax.set_xlabel(key)

@@ -99,7 +99,16 @@ def trend_verdicts():
     assert abs(predicted - (0.5 - np.log(0.98) / np.log(4))) < 0.003, consistent[1]
     got["kn against g^0.55"] = trends.judge(
         "kn", kn_table, {"g": table(g_values, lambda g: 3.0 * (g / trends.G) ** 0.55, 0.002)})[0]
-    want = {"kn scaled": "PASS", "kn against g^0.55": "FAIL", "g 0.55": "PASS", "g 0.30": "FAIL", "mus falls": "PASS", "mus rises": "FAIL",
+    # the same test at S12's kn judges against the g sweep at that kn (gkn), not the g sweep's
+    s12_kn = trends.SWEEPS["knS12"][1]
+    s12_table = table(s12_kn, lambda kn: scaled(trends.G, kn), 0.002)
+    got["knS12 scaled"] = trends.judge(
+        "knS12", s12_table, {"gkn": table(g_values, lambda g: scaled(g, trends.S12_KN), 0.002),
+                             "g": table(g_values, lambda g: scaled(g, 2e4), 0.002)})[0]
+    got["knS12 against the g sweep"] = trends.judge(
+        "knS12", s12_table, {"g": table(g_values, lambda g: scaled(g, 2e4), 0.002)})[0]
+    want = {"kn scaled": "PASS", "kn against g^0.55": "FAIL", "knS12 scaled": "PASS",
+            "knS12 against the g sweep": "NOT RUN", "g 0.55": "PASS", "g 0.30": "FAIL", "mus falls": "PASS", "mus rises": "FAIL",
             "mus flat": "WITHIN SCATTER", "mur falls": "PASS", "en flat": "PASS",
             "en +20%": "FAIL", "en +6% noisy": "WITHIN SCATTER"}
     assert got == want, {k: (got[k], want[k]) for k in want if got[k] != want[k]}
@@ -129,7 +138,10 @@ def trend_cases_share_beds():
     stiff_low = cases["g2.4525.kn80000.kt22900.s4821"][0]
     assert (stiff_low["kn"], stiff_low["kt"], stiff_low["g"]) == (8e4, 2.29e4, trends.G / 4)
     assert trends.case_name(trends.case_parameters("gkn", trends.G), 4821) == \
-        trends.case_name(trends.case_parameters("kn", 4 * trends.BASE["kn"]), 4821)
+        trends.case_name(trends.case_parameters("kn", 4 * trends.BASE["kn"]), 4821) == \
+        trends.case_name(trends.case_parameters("knS12", trends.S12_KN), 4821)
+    stiffest = trends.case_parameters("knS12", 4 * trends.S12_KN)
+    assert (stiffest["kn"], stiffest["kt"], stiffest["g"]) == (3.2e5, 4 * 2.29e4, trends.G)
     return f"{len(cases)} cases, {sum(not trends.fills_own_bed(n, *c) for n, c in cases.items())} " \
            "on the base beds"
 
