@@ -165,6 +165,15 @@ def report(results):
                  + (f"; {len(have)} of 3 fills run" if len(have) < 3 else "") + ".")
     verdict("kn 2e4, h = tau/30", ["fill1", "fill2", "fill3"])
     verdict("kn 8e4 (S12's), h = tau/30", ["kn8e4", "kn8e4.2", "kn8e4.3"])
+    pairs = [(soft, stiff) for soft, stiff in (("fill1", "kn8e4"), ("fill2", "kn8e4.2"),
+                                               ("fill3", "kn8e4.3"))
+             if soft in by and stiff in by]
+    if len(pairs) > 1:      # the same seeds: a difference fill by fill
+        rel, err = hr.mean_and_error([by[b]["W"] / by[a]["W"] - 1 for a, b in pairs])
+        L.append(f"* **kn 2e4 -> 8e4** (fill by fill, the same seeds): W moves by "
+                 f"{rel * 100:+.1f} +- {err * 100:.1f}% ({len(pairs)} fills; {abs(rel) / err:.1f} "
+                 "standard errors)." if err > 0 else
+                 f"* **kn 2e4 -> 8e4**: W moves by {rel * 100:+.1f}% in every fill.")
     steps = [n for n in ("fill1.h15", "fill1", "fill1.h60") if n in by]
     if len(steps) > 1:
         parts = [f"tau/{CONFIGS[n][2]}: {by[n]['W']:.2f} +- {by[n]['dW']:.2f}" for n in steps]
@@ -174,8 +183,11 @@ def report(results):
                  f"{CONFIGS[steps[-1]][2] // CONFIGS[steps[0]][2]} "
                  "in h (S12: insensitive to h from 0.75 to 6 us).")
     if "tall" in by and "fill1" in by:
+        fills = [by[n]["W"] for n in ("fill1", "fill2", "fill3") if n in by]
+        spread = np.std(fills, ddof=1) if len(fills) > 1 else float("nan")
         L.append(f"* **fill height**: Hd 80: {by['tall']['W']:.2f} kg/s against Hd 50: "
-                 f"{by['fill1']['W']:.2f} (same seed).")
+                 f"{by['fill1']['W']:.2f} (same seed): {by['tall']['W'] / by['fill1']['W'] - 1:+.1%}"
+                 f", where the Hd 50 fills' standard deviation is {spread:.2f} kg/s.")
     missing = [n for n in CONFIGS if n not in by]
     if missing:
         L.append(f"* Not run yet: {', '.join(missing)} (`run_s12_baseline.py --only ...`).")
