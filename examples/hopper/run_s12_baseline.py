@@ -185,9 +185,10 @@ def report(results):
     if "tall" in by and "fill1" in by:
         fills = [by[n]["W"] for n in ("fill1", "fill2", "fill3") if n in by]
         spread = np.std(fills, ddof=1) if len(fills) > 1 else float("nan")
+        rise = by["tall"]["W"] / by["fill1"]["W"] - 1
         L.append(f"* **fill height**: Hd 80: {by['tall']['W']:.2f} kg/s against Hd 50: "
-                 f"{by['fill1']['W']:.2f} (same seed): {by['tall']['W'] / by['fill1']['W'] - 1:+.1%}"
-                 f", where the Hd 50 fills' standard deviation is {spread:.2f} kg/s.")
+                 f"{by['fill1']['W']:.2f} (same seed): {rise:+.1%}, where the Hd 50 fills' "
+                 f"standard deviation is {spread:.2f} kg/s.")
     missing = [n for n in CONFIGS if n not in by]
     if missing:
         L.append(f"* Not run yet: {', '.join(missing)} (`run_s12_baseline.py --only ...`).")
