@@ -64,6 +64,9 @@ CONFIGS = {
     "kn8e4.3":   (8.0e4, 7717, 30, 50, "S12's kn, third fill"),
     "tall":      (2.0e4, 4821, 30, 80, "fill height"),
 }
+# the fills at each kn, seed for seed in the same order (h tau/30, Hd 50)
+KN2E4_FILLS = ["fill1", "fill2", "fill3"]
+KN8E4_FILLS = ["kn8e4", "kn8e4.2", "kn8e4.3"]
 
 
 def kt_of(kn):
@@ -163,10 +166,9 @@ def report(results):
         L.append(f"* **{label}**: W = {mean:.2f}{err_text} kg/s, {off * 100:+.1f}% from S12's "
                  f"{S12_W:.2f}: " + ("within 10%" if abs(off) <= 0.10 else "NOT within 10%")
                  + (f"; {len(have)} of 3 fills run" if len(have) < 3 else "") + ".")
-    verdict("kn 2e4, h = tau/30", ["fill1", "fill2", "fill3"])
-    verdict("kn 8e4 (S12's), h = tau/30", ["kn8e4", "kn8e4.2", "kn8e4.3"])
-    pairs = [(soft, stiff) for soft, stiff in (("fill1", "kn8e4"), ("fill2", "kn8e4.2"),
-                                               ("fill3", "kn8e4.3"))
+    verdict("kn 2e4, h = tau/30", KN2E4_FILLS)
+    verdict("kn 8e4 (S12's), h = tau/30", KN8E4_FILLS)
+    pairs = [(soft, stiff) for soft, stiff in zip(KN2E4_FILLS, KN8E4_FILLS)
              if soft in by and stiff in by]
     if len(pairs) > 1:      # the same seeds: a difference fill by fill
         rel, err = hr.mean_and_error([by[b]["W"] / by[a]["W"] - 1 for a, b in pairs])
@@ -183,7 +185,7 @@ def report(results):
                  f"{CONFIGS[steps[-1]][2] // CONFIGS[steps[0]][2]} "
                  "in h (S12: insensitive to h from 0.75 to 6 us).")
     if "tall" in by and "fill1" in by:
-        fills = [by[n]["W"] for n in ("fill1", "fill2", "fill3") if n in by]
+        fills = [by[n]["W"] for n in KN2E4_FILLS if n in by]
         spread = np.std(fills, ddof=1) if len(fills) > 1 else float("nan")
         rise = by["tall"]["W"] / by["fill1"]["W"] - 1
         L.append(f"* **fill height**: Hd 80: {by['tall']['W']:.2f} kg/s against Hd 50: "
@@ -212,7 +214,7 @@ def report(results):
         hs = [rb.contact_time(CONFIGS[n][0]) / CONFIGS[n][2] * 1e6 for n in have]
         bx.errorbar(hs, [by[n]["W"] for n in have], yerr=[by[n]["dW"] for n in have], fmt="o-",
                     label=f"{label}, one bed")
-    kn8 = [n for n in ("kn8e4", "kn8e4.2", "kn8e4.3") if n in by]
+    kn8 = [n for n in KN8E4_FILLS if n in by]
     if kn8:
         h8 = rb.contact_time(8.0e4) / 30 * 1e6
         bx.plot([h8] * len(kn8), [by[n]["W"] for n in kn8], "s", label="kn 8e4, tau/30")
