@@ -5,6 +5,7 @@
        gran/hooke/history:  gamma_n = C_n / m_eff,  gamma_t = C_t / m_eff
        granular hooke ... tangential linear_history:  XT = C_t / C_n
    the per-atom forces equal ssdem's, atom by atom.
+   Their virials (the pair's pressure tensor and per-atom stress) are the same too.
 2. Torques at `run 0`: ssdem's tangential-force torque uses the S12 lever arm
    l_p = (s_p^2 - s_n^2 + r^2) / (2 r) where gran/hooke/history uses the radius. Each contact's
    torque is the same vector times l_p / radius: checked per atom against a reference sum.
@@ -84,6 +85,7 @@ DUMP = ("write_dump all custom atoms.dump id x y z vx vy vz fx fy fz tqx tqy tqz
 
 BLOCK = """\
 units lj
+newton {newton}
 atom_style sphere
 atom_modify map array
 comm_modify vel yes
@@ -99,22 +101,60 @@ velocity all create 2.0 87287 loop geom
 timestep 1e-4
 {pair}
 fix 1 all nve/sphere
+compute pv all pressure NULL pair
+compute sa all stress/atom NULL pair
+compute sasum all reduce sum c_sa[1] c_sa[2] c_sa[3] c_sa[4] c_sa[5] c_sa[6]
+thermo_style custom step vol c_pv[*] c_sasum[*]
+thermo_modify format float %.17g
 run 0
-""" + DUMP
+print "PKD volume $(vol:%.17g)"
+""" + "".join(f'print "PKD p{k} $(c_pv[{k}]:%.17g)"\nprint "PKD stress_sum{k} $(c_sasum[{k}]:%.17g)"\n'
+              for k in range(1, 7)) + DUMP.replace(" mass ", " mass c_sa[*] ")
+
+STRESS = tuple(f"c_sa[{k}]" for k in range(1, 7))
+
+
+# (run, newton, ranks): the three styles as LAMMPS's default has them, and ssdem with a full
+# neighbor list of owned pairs, its ghosts' shares dropped instead of sent to their owners
+BLOCK_RUNS = {"ssdem": ("ssdem", "on", 1), "hooke": ("hooke", "on", 1),
+              "granular": ("granular", "on", 1), "ssdem_newton_off": ("ssdem", "off", 2)}
 
 
 def block_runs():
-    return {s: pkdtest.run(BLOCK.format(pair=pair_lines(s)), f"stock_block_{s}") for s in STYLES}
+    return {name: pkdtest.run(BLOCK.format(pair=pair_lines(style), newton=newton),
+                              f"stock_block_{name}", nprocs=ranks)
+            for name, (style, newton, ranks) in BLOCK_RUNS.items()}
 
 
 _BLOCK = {}
+_BLOCK_VALUES = {}
+
+
+def same_ids(atoms, reference):
+    """atoms keyed by the ID of the reference's atom at the same place: create_atoms numbers
+    the atoms rank by rank, while their places (and displace_atoms' and velocity's random
+    values, drawn per place) do not depend on the ranks."""
+    def place(row):
+        return tuple(round(row[c], 9) for c in ("x", "y", "z"))
+    ids = {place(row): i for i, row in reference.items()}
+    return {ids[place(row)]: row for row in atoms.values()}
 
 
 def block():
+    """{run: (box, atoms)} of the run-0 block; block_values(): each run's PKD values."""
     if not _BLOCK:
-        for s, r in block_runs().items():
-            _BLOCK[s] = read_dump(r.workdir / "atoms.dump")
+        for name, r in block_runs().items():
+            _BLOCK[name] = read_dump(r.workdir / "atoms.dump")
+            _BLOCK_VALUES[name] = r.values
+        reference = _BLOCK["ssdem"][1]
+        for name, (box, atoms) in _BLOCK.items():
+            _BLOCK[name] = (box, same_ids(atoms, reference))
     return _BLOCK
+
+
+def block_values():
+    block()
+    return _BLOCK_VALUES
 
 
 from pkdtest import add, cross, dot, norm, scale, sub, vec  # noqa: E402
@@ -136,7 +176,7 @@ def test_run0_forces_match_stock():
     # the configuration really is a dense overlapping block: every atom has contacts
     assert len(ss) == 48, len(ss)
     results = []
-    for other in ("hooke", "granular"):
+    for other in ("hooke", "granular", "ssdem_newton_off"):
         err, fscale = max_rel_vec_error(ss, runs[other][1], ("fx", "fy", "fz"))
         # 1e-10 relative (the requirement): the three styles evaluate the same algebraic
         # expression (spring + dashpot, at run 0 an empty spring so the tangential force is
@@ -148,6 +188,39 @@ def test_run0_forces_match_stock():
                                  f" > 1e-10 (force scale {fscale:.4g})")
         results.append(f"{other} {err:.1e}")
     return "max |dF|/|F|max: " + ", ".join(results)
+
+
+def max_rel_error(ref, other):
+    """max |a - b| over the components, on the scale of the largest |a|."""
+    scale_ = max(abs(a) for a in ref)
+    return max(abs(a - b) for a, b in zip(ref, other)) / scale_
+
+
+def test_run0_virial_matches_stock():
+    runs, values = block(), block_values()
+    ref_p = [values["hooke"][f"p{k}"] for k in range(1, 7)]
+    results = []
+    for other in ("ssdem", "granular", "ssdem_newton_off"):
+        v = values[other]
+        # the pair's pressure tensor: 1e-10 relative to its largest component, as the forces
+        # (the same contacts' r_ij F_ij, summed in other orders)
+        err_p = max_rel_error(ref_p, [v[f"p{k}"] for k in range(1, 7)])
+        # per-atom stress, each atom's six components against the largest in the block
+        ref_atoms = runs["hooke"][1]
+        scale_ = max(abs(row[c]) for row in ref_atoms.values() for c in STRESS)
+        err_a = max(abs(row[c] - runs[other][1][i][c]) for i, row in ref_atoms.items()
+                    for c in STRESS) / scale_
+        # and the atoms' stresses sum to -P V (LAMMPS's stress/atom is pressure x volume)
+        err_sum = max_rel_error([-p * v["volume"] for p in ref_p],
+                                [v[f"stress_sum{k}"] for k in range(1, 7)])
+        for what, err in (("pressure tensor", err_p), ("per-atom stress", err_a),
+                          ("sum of per-atom stress", err_sum)):
+            if not err <= 1e-10:
+                raise AssertionError(f"run-0 {what} of {other} vs hooke: {err:.3g} > 1e-10")
+        results.append(f"{other} {max(err_p, err_a, err_sum):.1e}")
+    # a test of the virial only where it is not zero: the block is compressed
+    assert max(abs(p) for p in ref_p) > 0.0, ref_p
+    return "max relative difference from gran/hooke/history: " + ", ".join(results)
 
 
 def contacts(atoms, box):
@@ -460,5 +533,6 @@ def test_settling_macroscopic():
 
 
 if __name__ == "__main__":
-    pkdtest.main([test_run0_forces_match_stock, test_run0_torques_differ_by_lever_arm,
+    pkdtest.main([test_run0_forces_match_stock, test_run0_virial_matches_stock,
+                  test_run0_torques_differ_by_lever_arm,
                   test_spring_rotation, test_settling_macroscopic])
