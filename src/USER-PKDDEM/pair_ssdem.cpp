@@ -610,31 +610,28 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
   double *torque = flat(atom->torque);
   const int nlocal = atom->nlocal;
   for (int k = 0; k < b.size; k++) {
-    const int i = b.first[k], j = b.second[k];
+    // the pair in the law's order (ssdem_batch_eval): p is the list's owned i or its j
+    const int p = b.first[k], n = b.second[k];
     if (History && advance) slots[b.slot[k]] = b.history(k);
-    const double rmin = std::min(spheres.radius[i], spheres.radius[j]);
-    if (b.overlap[k] > overlap_warn * rmin) overlap_alarm(i, j, b.overlap[k], rmin);
+    const double rmin = std::min(spheres.radius[p], spheres.radius[n]);
+    if (b.overlap[k] > overlap_warn * rmin) overlap_alarm(p, n, b.overlap[k], rmin);
 
-    // i is owned; j, owned or a ghost, gets its share where owned, or with a newton list
-    // (LAMMPS adds a ghost's forces to its owner's)
-    const Vec3 force = b.force_on_first(k), ti = b.torque_on_first(k);
-    f[3 * i] += force.x;
-    f[3 * i + 1] += force.y;
-    f[3 * i + 2] += force.z;
-    torque[3 * i] += ti.x;
-    torque[3 * i + 1] += ti.y;
-    torque[3 * i + 2] += ti.z;
-    if (newton_list || j < nlocal) {
-      const Vec3 tj = b.torque_on_second(k);
-      f[3 * j] -= force.x;
-      f[3 * j + 1] -= force.y;
-      f[3 * j + 2] -= force.z;
-      torque[3 * j] += tj.x;
-      torque[3 * j + 1] += tj.y;
-      torque[3 * j + 2] += tj.z;
+    // each atom gets its share where owned, or with a newton list (LAMMPS adds a ghost's
+    // forces to its owner's)
+    // (rows by a widened index: their three components then fold into one address each)
+    const Vec3 force = b.force_on_first(k);
+    if (newton_list || p < nlocal) {
+      double *fp = f + 3 * std::ptrdiff_t(p), *tp = torque + 3 * std::ptrdiff_t(p);
+      (Vec3::load(fp) + force).store(fp);
+      (Vec3::load(tp) + b.torque_on_first(k)).store(tp);
+    }
+    if (newton_list || n < nlocal) {
+      double *fn = f + 3 * std::ptrdiff_t(n), *tn = torque + 3 * std::ptrdiff_t(n);
+      (Vec3::load(fn) - force).store(fn);
+      (Vec3::load(tn) + b.torque_on_second(k)).store(tn);
     }
     if (evflag)
-      ev_tally_xyz(i, j, nlocal, newton_list, b.energy[k], 0.0, force.x, force.y, force.z,
+      ev_tally_xyz(p, n, nlocal, newton_list, b.energy[k], 0.0, force.x, force.y, force.z,
                    -b.rho[0][k], -b.rho[1][k], -b.rho[2][k]);
   }
   b.size = 0;

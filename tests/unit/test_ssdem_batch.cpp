@@ -145,9 +145,15 @@ void check_against_scalar(const Scene &scene, int terms_index, bool update)
       SsdemContact c;
       ASSERT_TRUE(ssdem_contact_dynamic(terms, scene.table[scene.param[k]], scene.sphere(p),
                                         scene.sphere(n), h, 5e-6, update, c));
-      expect_same(batch.force_on_first(lane), swap ? -c.force : c.force, "force", k);
-      expect_same(batch.torque_on_first(lane), swap ? c.torque_n : c.torque_p, "torque", k);
-      expect_same(batch.torque_on_second(lane), swap ? c.torque_p : c.torque_n, "torque", k);
+      // (the batch leaves each pair in the law's order, p first, and its results are p's)
+      EXPECT_EQ(batch.first[lane], p) << k;
+      EXPECT_EQ(batch.second[lane], n) << k;
+      EXPECT_EQ(batch.second_is_p[lane], 0) << k;
+      expect_same(pkddem::lane(batch.rho, lane),
+                  Vec3::load(&scene.x[3 * n]) - Vec3::load(&scene.x[3 * p]), "rho", k);
+      expect_same(batch.force_on_first(lane), c.force, "force", k);
+      expect_same(batch.torque_on_first(lane), c.torque_p, "torque", k);
+      expect_same(batch.torque_on_second(lane), c.torque_n, "torque", k);
       EXPECT_EQ(batch.overlap[lane], c.overlap) << k;
       EXPECT_EQ(batch.energy[lane], c.energy) << k;
       if (terms.history() && update) {

@@ -86,12 +86,16 @@ void eval_lanes(SsdemBatch &b, int lanes, const SsdemSphereArrays &arrays, const
   const double *slots = reinterpret_cast<const double *>(history);
 #pragma GCC ivdep
   for (int k = 0; k < lanes; k++) {
+    // the pair put in the law's order: two indices swapped, not the spheres' values read
     const bool swap = b.second_is_p[k] != 0;
-    const SsdemSphere s1 = spheres.sphere<kRates>(b.first[k]);
-    const SsdemSphere s2 = spheres.sphere<kRates>(b.second[k]);
-    const SsdemSphere p = select(swap, s2, s1), n = select(swap, s1, s2);
+    const int ip = swap ? b.second[k] : b.first[k], in = swap ? b.first[k] : b.second[k];
+    const SsdemSphere p = spheres.sphere<kRates>(ip), n = spheres.sphere<kRates>(in);
     const Vec3 rho_12 = lane(b.rho, k);
     const Vec3 rho = select(swap, -rho_12, rho_12);
+    b.first[k] = ip;
+    b.second[k] = in;
+    b.second_is_p[k] = 0;
+    set_lane(b.rho, k, rho);
     SsdemHistory h =
         kHistory ? SsdemHistory::unpack(slots, SsdemHistory::size * b.slot[k]) : SsdemHistory();
     SsdemFrame f = sphere_frame<Law>(p, n, rho, norm2(rho), h);
@@ -103,9 +107,9 @@ void eval_lanes(SsdemBatch &b, int lanes, const SsdemSphereArrays &arrays, const
     SsdemContact out;
     ssdem_law<Law>(params_of(k), f, h, dt, Update, out);
     if constexpr (kHistory) b.set_history(k, h);
-    set_lane(b.force, k, select(swap, -out.force, out.force));
-    set_lane(b.torque_first, k, select(swap, out.torque_n, out.torque_p));
-    set_lane(b.torque_second, k, select(swap, out.torque_p, out.torque_n));
+    set_lane(b.force, k, out.force);
+    set_lane(b.torque_first, k, out.torque_p);
+    set_lane(b.torque_second, k, out.torque_n);
     b.overlap[k] = out.overlap;
     b.energy[k] = out.energy;
   }

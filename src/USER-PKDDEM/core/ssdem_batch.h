@@ -5,8 +5,9 @@
 // adds the results to its particles. The arithmetic runs on as many pairs at a time as the
 // CPU's vector unit holds, and the pairs are listed without copying the spheres.
 // A pair enters as (first, second) in the engine's order, with a flag saying which is the
-// law's "p" (the one whose frame keeps the history): the swap is made inside the vector loop,
-// so that listing pairs takes no data-dependent branch.
+// law's "p" (the one whose frame keeps the history): the vector loop swaps the pair's two
+// indices where second is p, so that listing pairs takes no data-dependent branch, and leaves
+// the pair in the law's order (first = p), to which its results refer.
 #ifndef PKDDEM_CORE_SSDEM_BATCH_H
 #define PKDDEM_CORE_SSDEM_BATCH_H
 
@@ -79,9 +80,10 @@ struct SsdemBatch {
   // (made by ssdem_batch_eval) the pair's sqrt(reduced mass): the history's, or for a new
   // contact the one it starts with
   alignas(64) double sqrt_mu_in[kCapacity];
-  // out: the history advanced (variants with history: lane k's values, packed, are
-  // history_lanes[0 .. SsdemHistory::size)[k]), the force on first (on second: -force), the
-  // torques, the overlap and the elastic energy
+  // out: the pair in the law's order (first = p, second = n, rho = x_n - x_p, second_is_p = 0),
+  // the history advanced (variants with history: lane k's values, packed, are
+  // history_lanes[0 .. SsdemHistory::size)[k]), the force on first = p (on second: -force),
+  // the torques, the overlap and the elastic energy
   alignas(64) double history_lanes[SsdemHistory::size][kCapacity];
   alignas(64) double force[3][kCapacity], torque_first[3][kCapacity], torque_second[3][kCapacity];
   alignas(64) double overlap[kCapacity], energy[kCapacity];
@@ -124,19 +126,6 @@ struct SsdemBatch {
   Vec3 torque_on_first(int k) const { return lane(torque_first, k); }
   Vec3 torque_on_second(int k) const { return lane(torque_second, k); }
 };
-
-PKDDEM_HOT_INLINE SsdemSphere select(bool c, const SsdemSphere &a, const SsdemSphere &b)
-{
-  SsdemSphere s;
-  s.x = select(c, a.x, b.x);
-  s.v = select(c, a.v, b.v);
-  s.omega = select(c, a.omega, b.omega);
-  s.v_pred = select(c, a.v_pred, b.v_pred);
-  s.omega_pred = select(c, a.omega_pred, b.omega_pred);
-  s.radius = select(c, a.radius, b.radius);
-  s.mass = select(c, a.mass, b.mass);
-  return s;
-}
 
 // Evaluates every lane of the batch, with the terms chosen at run time and the widest vector
 // instructions this CPU has. params: the table that param[] indexes; history: the slots that
