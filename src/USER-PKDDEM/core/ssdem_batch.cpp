@@ -504,9 +504,14 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
 #endif
 
 template <class Id>
-void scan_list(const SsdemNeighborList &list, const SsdemScanArrays &a, const Id *id,
+void scan_list(const SsdemNeighborList &list_in, const SsdemScanArrays &arrays, const Id *id,
                SsdemBatch &b, SsdemBatchSink sink, void *context)
 {
+  // copies: their pointers then stay in registers, where the stores of the touching flags
+  // (chars, which may alias anything) and the sink's calls would otherwise make the loop
+  // read them again
+  const SsdemNeighborList list = list_in;
+  const SsdemScanArrays a = arrays;
   int lanes = 0;    // b.size, in a register: the stores into b could alias it
   for (int ii = 0; ii < list.inum; ii++) {
     const ScanFirst<Id> p = scan_first(list, a, id, ii);
