@@ -393,6 +393,24 @@ PKDDEM_HOT_INLINE __m128i compress(__m128i v, __m256i ints)
   return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), ints));
 }
 
+// 1 in each lane k whose neighbor at[k] has an ID below mine (else 0): one comparison of four
+// IDs, 32 or 64 bits wide.
+template <class Id>
+PKDDEM_HOT_INLINE __m128i id_below(const Id *id, const int (&at)[4], Id mine)
+{
+  if constexpr (sizeof(Id) == 4) {
+    const __m128i ids = _mm_setr_epi32(id[at[0]], id[at[1]], id[at[2]], id[at[3]]);
+    return _mm_srli_epi32(_mm_cmplt_epi32(ids, _mm_set1_epi32(static_cast<int>(mine))), 31);
+  } else {
+    const __m256i ids = _mm256_setr_epi64x(id[at[0]], id[at[1]], id[at[2]], id[at[3]]);
+    const __m256i mine4 = _mm256_set1_epi64x(static_cast<long long>(mine));
+    // (the low halves of the four 64-bit results)
+    const __m256i low = _mm256_permutevar8x32_epi32(_mm256_cmpgt_epi64(mine4, ids),
+                                                    _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6));
+    return _mm_srli_epi32(_mm256_castsi256_si128(low), 31);
+  }
+}
+
 template <class Id>
 PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jnum,
                                 const SsdemNeighborList &list, const SsdemScanArrays &a,
@@ -480,8 +498,7 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
     const __m128i param = _mm_add_epi32(
         _mm_setr_epi32(a.type[at[0]], a.type[at[1]], a.type[at[2]], a.type[at[3]]),
         _mm_set1_epi32(p.param_row));
-    const __m128i second_p = _mm_setr_epi32(id[at[0]] < p.id, id[at[1]] < p.id,
-                                            id[at[2]] < p.id, id[at[3]] < p.id);
+    const __m128i second_p = id_below(id, at, p.id);
     const __m256i doubles = _mm256_loadu_si256(
         reinterpret_cast<const __m256i *>(kCompress.doubles[touch]));
     const __m256i ints =
