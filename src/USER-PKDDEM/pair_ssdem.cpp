@@ -588,6 +588,7 @@ template <bool kHistory, bool kRates> void PairSSDEM::eval()
   arrays.radius = atom->radius;
   arrays.type = atom->type;
   arrays.type_row = ntypes1;
+  if (ntypes1 == 2) arrays.one_param = ntypes1 + 1;    // one type: every pair is (1, 1)
   arrays.id64 = ids64();
   arrays.id32 = ids32();
   if (kHistory) contact_slots.feed(arrays);
@@ -617,8 +618,7 @@ void PairSSDEM::flush_batch(const pkddem::SsdemSphereArrays &spheres, bool advan
     if (b.overlap[k] > overlap_warn * rmin) overlap_alarm(p, n, b.overlap[k], rmin);
 
     // each atom gets its share where owned, or with a newton list (LAMMPS adds a ghost's
-    // forces to its owner's)
-    // (rows by a widened index: their three components then fold into one address each)
+    // forces to its owner's); rows by a widened index, so that x, y, z share one address
     const Vec3 force = b.force_on_first(k);
     if (newton_list || p < nlocal) {
       double *fp = f + 3 * std::ptrdiff_t(p), *tp = torque + 3 * std::ptrdiff_t(p);

@@ -395,91 +395,97 @@ TEST(SsdemBatch, EveryBuildScansTheNeighborListAsDefined)
     ASSERT_TRUE(use_ssdem_batch_build(build));
     for (bool wide_ids : {false, true}) {
       for (bool history : {true, false}) {
-        SCOPED_TRACE(build + (wide_ids ? ", 64-bit IDs" : ", 32-bit IDs") +
-                     (history ? ", history" : ", no history"));
-        ListScene s = make_list_scene(21);
-        const std::vector<unsigned char> touching_before = s.touching;
-        const std::vector<int> slot_before = s.slot_of;
+        for (bool one_type : {false, true}) {
+          SCOPED_TRACE(build + (wide_ids ? ", 64-bit IDs" : ", 32-bit IDs") +
+                       (history ? ", history" : ", no history") + (one_type ? ", one type" : ""));
+          ListScene s = make_list_scene(21);
+          // (one type: every particle type 2, and the scan told so, which then reads no types)
+          if (one_type) std::fill(s.type.begin(), s.type.end(), 2);
+          const std::vector<unsigned char> touching_before = s.touching;
+          const std::vector<int> slot_before = s.slot_of;
 
-        // the definition: every pair of the list in order, kept where the spheres overlap;
-        // a first contact takes the next free slot
-        std::vector<Listed> expected;
-        std::vector<unsigned char> touching_after(s.touching.size());
-        std::vector<int> slot_after = s.slot_of;
-        int ended = 0, used = s.slots_used, fresh = 0;
-        for (int ii = 0; ii < s.count; ii++) {
-          const int i = s.ilist[ii];
-          for (int jj = 0; jj < s.numneigh[i]; jj++) {
-            const int j = s.firstneigh[i][jj] & ListScene::kIndexMask;
-            const double d[3] = {s.x[3 * j] - s.x[3 * i], s.x[3 * j + 1] - s.x[3 * i + 1],
-                                 s.x[3 * j + 2] - s.x[3 * i + 2]};
-            const double radsum = s.radius[i] + s.radius[j];
-            const bool touch = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum;
-            int slot = jj;
-            if (history) {
-              const int entry = s.first_entry[ii] + jj;
-              touching_after[entry] = touch;
-              ended += touching_before[entry] && !touch;
-              if (touch && slot_after[entry] < 0) {
-                slot_after[entry] = used++;
-                fresh++;
+          // the definition: every pair of the list in order, kept where the spheres overlap;
+          // a first contact takes the next free slot
+          std::vector<Listed> expected;
+          std::vector<unsigned char> touching_after(s.touching.size());
+          std::vector<int> slot_after = s.slot_of;
+          int ended = 0, used = s.slots_used, fresh = 0;
+          for (int ii = 0; ii < s.count; ii++) {
+            const int i = s.ilist[ii];
+            for (int jj = 0; jj < s.numneigh[i]; jj++) {
+              const int j = s.firstneigh[i][jj] & ListScene::kIndexMask;
+              const double d[3] = {s.x[3 * j] - s.x[3 * i], s.x[3 * j + 1] - s.x[3 * i + 1],
+                                   s.x[3 * j + 2] - s.x[3 * i + 2]};
+              const double radsum = s.radius[i] + s.radius[j];
+              const bool touch = d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < radsum * radsum;
+              int slot = jj;
+              if (history) {
+                const int entry = s.first_entry[ii] + jj;
+                touching_after[entry] = touch;
+                ended += touching_before[entry] && !touch;
+                if (touch && slot_after[entry] < 0) {
+                  slot_after[entry] = used++;
+                  fresh++;
+                }
+                slot = slot_after[entry];
               }
-              slot = slot_after[entry];
-            }
-            if (touch)
-              expected.push_back({i, j, s.id64[j] < s.id64[i] ? 1 : 0,
-                                  4 * s.type[i] + s.type[j], slot, {d[0], d[1], d[2]}});
-          }
-        }
-
-        Recorder r;
-        const SsdemNeighborList list = s.list();
-        SsdemBatch batch;
-        ssdem_batch_scan(list, s.arrays(wide_ids, history), batch, &Recorder::sink, &r);
-
-        ASSERT_GT(expected.size(), 3u * SsdemBatch::kLanes);    // several blocks
-        ASSERT_EQ(r.pairs.size(), expected.size());
-        for (size_t k = 0; k < expected.size(); k++) {
-          const Listed &a = r.pairs[k], &e = expected[k];
-          EXPECT_EQ(a.first, e.first) << k;
-          EXPECT_EQ(a.second, e.second) << k;
-          EXPECT_EQ(a.second_is_p, e.second_is_p) << k;
-          EXPECT_EQ(a.param, e.param) << k;
-          EXPECT_EQ(a.slot, e.slot) << k;
-          for (int c = 0; c < 3; c++) EXPECT_EQ(a.rho[c], e.rho[c]) << k;
-        }
-        // every block but the last is kLanes long (whole vectors: no lane padded), the last
-        // no longer
-        for (size_t n = 0; n < r.block_sizes.size(); n++) {
-          EXPECT_LE(r.block_sizes[n], SsdemBatch::kLanes);
-          if (n + 1 < r.block_sizes.size()) {
-            EXPECT_EQ(r.block_sizes[n], SsdemBatch::kLanes);
-          }
-          EXPECT_GT(r.block_sizes[n], 0);
-        }
-        EXPECT_EQ(batch.size, 0);
-        if (history) {
-          EXPECT_EQ(s.touching, touching_after);
-          EXPECT_EQ(s.slot_of, slot_after);
-          EXPECT_EQ(s.slots_used, used);
-          // ended contacts lose their history, new ones start empty, the others keep theirs
-          ASSERT_GT(ended, 20);
-          ASSERT_GT(fresh, 20);
-          for (size_t k = 0; k < s.touching.size(); k++) {
-            if (slot_after[k] < 0) continue;
-            const SsdemHistory &h = s.slots[slot_after[k]];
-            if (touching_before[k] && !touching_after[k]) {
-              EXPECT_FALSE(h.in_contact()) << "entry " << k;
-            } else if (touching_before[k]) {
-              EXPECT_EQ(h.age, 1.0 + k) << "entry " << k;
-            } else if (touching_after[k] && slot_before[k] < 0) {
-              EXPECT_FALSE(h.in_contact()) << "entry " << k;
-              EXPECT_EQ(h.age, 0.0) << "entry " << k;
+              if (touch)
+                expected.push_back({i, j, s.id64[j] < s.id64[i] ? 1 : 0,
+                                    4 * s.type[i] + s.type[j], slot, {d[0], d[1], d[2]}});
             }
           }
-        } else {
-          EXPECT_EQ(s.touching, touching_before);
-          EXPECT_EQ(s.slot_of, slot_before);
+
+          Recorder r;
+          const SsdemNeighborList list = s.list();
+          SsdemBatch batch;
+          SsdemScanArrays arrays = s.arrays(wide_ids, history);
+          if (one_type) arrays.one_param = 4 * 2 + 2;
+          ssdem_batch_scan(list, arrays, batch, &Recorder::sink, &r);
+
+          ASSERT_GT(expected.size(), 3u * SsdemBatch::kLanes);    // several blocks
+          ASSERT_EQ(r.pairs.size(), expected.size());
+          for (size_t k = 0; k < expected.size(); k++) {
+            const Listed &a = r.pairs[k], &e = expected[k];
+            EXPECT_EQ(a.first, e.first) << k;
+            EXPECT_EQ(a.second, e.second) << k;
+            EXPECT_EQ(a.second_is_p, e.second_is_p) << k;
+            EXPECT_EQ(a.param, e.param) << k;
+            EXPECT_EQ(a.slot, e.slot) << k;
+            for (int c = 0; c < 3; c++) EXPECT_EQ(a.rho[c], e.rho[c]) << k;
+          }
+          // every block but the last is kLanes long (whole vectors: no lane padded), the last
+          // no longer
+          for (size_t n = 0; n < r.block_sizes.size(); n++) {
+            EXPECT_LE(r.block_sizes[n], SsdemBatch::kLanes);
+            if (n + 1 < r.block_sizes.size()) {
+              EXPECT_EQ(r.block_sizes[n], SsdemBatch::kLanes);
+            }
+            EXPECT_GT(r.block_sizes[n], 0);
+          }
+          EXPECT_EQ(batch.size, 0);
+          if (history) {
+            EXPECT_EQ(s.touching, touching_after);
+            EXPECT_EQ(s.slot_of, slot_after);
+            EXPECT_EQ(s.slots_used, used);
+            // ended contacts lose their history, new ones start empty, the others keep theirs
+            ASSERT_GT(ended, 20);
+            ASSERT_GT(fresh, 20);
+            for (size_t k = 0; k < s.touching.size(); k++) {
+              if (slot_after[k] < 0) continue;
+              const SsdemHistory &h = s.slots[slot_after[k]];
+              if (touching_before[k] && !touching_after[k]) {
+                EXPECT_FALSE(h.in_contact()) << "entry " << k;
+              } else if (touching_before[k]) {
+                EXPECT_EQ(h.age, 1.0 + k) << "entry " << k;
+              } else if (touching_after[k] && slot_before[k] < 0) {
+                EXPECT_FALSE(h.in_contact()) << "entry " << k;
+                EXPECT_EQ(h.age, 0.0) << "entry " << k;
+              }
+            }
+          } else {
+            EXPECT_EQ(s.touching, touching_before);
+            EXPECT_EQ(s.slot_of, slot_before);
+          }
         }
       }
     }

@@ -212,7 +212,7 @@ PKDDEM_HOT_INLINE int hand_over_if_full(SsdemBatch &b, int lanes, SsdemBatchSink
 
 // One pair at a time, without branching on which pairs touch (a branch mispredicted on a good
 // share of them): every pair is written into the next lane, which only a contact keeps.
-template <class Id>
+template <class Id, bool kOneType>
 PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int jnum,
                                   const SsdemNeighborList &list, const SsdemScanArrays &a,
                                   const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
@@ -235,7 +235,8 @@ PKDDEM_HOT_INLINE int scan_scalar(const ScanFirst<Id> &p, const int *jlist, int 
       if (touch & (a.slot_of[entry] < 0)) give_slot(a, entry);    // (rare: new contacts)
       slot = a.slot_of[entry];
     }
-    b.set(lanes, Vec3(delx, dely, delz), p.i, j, id[j] < p.id, p.param_row + a.type[j], slot);
+    const int param = kOneType ? a.one_param : p.param_row + a.type[j];
+    b.set(lanes, Vec3(delx, dely, delz), p.i, j, id[j] < p.id, param, slot);
     lanes = hand_over_if_full(b, lanes + touch, sink, context);
   }
   return lanes;
@@ -298,7 +299,7 @@ PKDDEM_HOT_INLINE Positions neighbor_positions(const double *x, __m256i j, __mma
 }
 #pragma GCC diagnostic pop
 
-template <class Id>
+template <class Id, bool kOneType>
 PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int jnum,
                                   const SsdemNeighborList &list, const SsdemScanArrays &a,
                                   const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
@@ -338,8 +339,6 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
         slots = _mm256_maskz_loadu_epi32(live, a.slot_of + entry);
       }
     }
-    const __m256i types = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, j, a.type, 4);
-    const __m256i param = _mm256_add_epi32(types, _mm256_set1_epi32(p.param_row));
     const __m256i second_p =
         _mm256_maskz_mov_epi32(id_below(id, j, live, p.id), _mm256_set1_epi32(1));
     _mm512_storeu_pd(&b.rho[0][lanes], _mm512_maskz_compress_pd(touch, delx));
@@ -352,7 +351,14 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
     _mm256_storeu_si256(reinterpret_cast<__m256i *>(&b.first[lanes]), _mm256_set1_epi32(p.i));
     store(&b.second[lanes], j);
     store(&b.second_is_p[lanes], second_p);
-    store(&b.param[lanes], param);
+    if constexpr (kOneType) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i *>(&b.param[lanes]),
+                          _mm256_set1_epi32(a.one_param));
+    } else {
+      const __m256i types =
+          _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), live, j, a.type, 4);
+      store(&b.param[lanes], _mm256_add_epi32(types, _mm256_set1_epi32(p.param_row)));
+    }
     store(&b.slot[lanes], slots);
     lanes = hand_over_if_full(b, lanes + __builtin_popcount(touch), sink, context);
   }
@@ -411,7 +417,7 @@ PKDDEM_HOT_INLINE __m128i id_below(const Id *id, const int (&at)[4], Id mine)
   }
 }
 
-template <class Id>
+template <class Id, bool kOneType>
 PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jnum,
                                 const SsdemNeighborList &list, const SsdemScanArrays &a,
                                 const Id *id, SsdemBatch &b, int lanes, SsdemBatchSink sink,
@@ -495,9 +501,6 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
         slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
       }
     }
-    const __m128i param = _mm_add_epi32(
-        _mm_setr_epi32(a.type[at[0]], a.type[at[1]], a.type[at[2]], a.type[at[3]]),
-        _mm_set1_epi32(p.param_row));
     const __m128i second_p = id_below(id, at, p.id);
     const __m256i doubles = _mm256_loadu_si256(
         reinterpret_cast<const __m256i *>(kCompress.doubles[touch]));
@@ -512,7 +515,13 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
     _mm_storeu_si128(reinterpret_cast<__m128i *>(&b.first[lanes]), _mm_set1_epi32(p.i));
     store(&b.second[lanes], j);
     store(&b.second_is_p[lanes], second_p);
-    store(&b.param[lanes], param);
+    if constexpr (kOneType) {
+      _mm_storeu_si128(reinterpret_cast<__m128i *>(&b.param[lanes]), _mm_set1_epi32(a.one_param));
+    } else {
+      const __m128i types =
+          _mm_setr_epi32(a.type[at[0]], a.type[at[1]], a.type[at[2]], a.type[at[3]]);
+      store(&b.param[lanes], _mm_add_epi32(types, _mm_set1_epi32(p.param_row)));
+    }
     store(&b.slot[lanes], slots);
     lanes = hand_over_if_full(b, lanes + __builtin_popcount(touch), sink, context);
   }
@@ -520,7 +529,8 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
 }
 #endif
 
-template <class Id>
+// kOneType: every pair has the parameters a.one_param (no types read per pair).
+template <class Id, bool kOneType>
 void scan_list(const SsdemNeighborList &list_in, const SsdemScanArrays &arrays, const Id *id,
                SsdemBatch &b, SsdemBatchSink sink, void *context)
 {
@@ -535,11 +545,11 @@ void scan_list(const SsdemNeighborList &list_in, const SsdemScanArrays &arrays, 
     const int *jlist = list.firstneigh[p.i];
     const int jnum = list.numneigh[p.i];
 #if PKDDEM_SCAN_AVX512
-    lanes = scan_avx512(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+    lanes = scan_avx512<Id, kOneType>(p, jlist, jnum, list, a, id, b, lanes, sink, context);
 #elif PKDDEM_SCAN_AVX2
-    lanes = scan_avx2(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+    lanes = scan_avx2<Id, kOneType>(p, jlist, jnum, list, a, id, b, lanes, sink, context);
 #else
-    lanes = scan_scalar(p, jlist, jnum, list, a, id, b, lanes, sink, context);
+    lanes = scan_scalar<Id, kOneType>(p, jlist, jnum, list, a, id, b, lanes, sink, context);
 #endif
   }
   b.size = lanes;
@@ -552,10 +562,15 @@ void scan_list(const SsdemNeighborList &list_in, const SsdemScanArrays &arrays, 
 void PKDDEM_BATCH_SCAN(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
                        SsdemBatch &batch, SsdemBatchSink sink, void *context)
 {
-  if (arrays.id64)
-    scan_list(list, arrays, arrays.id64, batch, sink, context);
+  const bool one_type = arrays.one_param >= 0;
+  if (arrays.id64 && one_type)
+    scan_list<std::int64_t, true>(list, arrays, arrays.id64, batch, sink, context);
+  else if (arrays.id64)
+    scan_list<std::int64_t, false>(list, arrays, arrays.id64, batch, sink, context);
+  else if (one_type)
+    scan_list<std::int32_t, true>(list, arrays, arrays.id32, batch, sink, context);
   else
-    scan_list(list, arrays, arrays.id32, batch, sink, context);
+    scan_list<std::int32_t, false>(list, arrays, arrays.id32, batch, sink, context);
 }
 
 void PKDDEM_BATCH_EVAL(const SsdemTerms &terms, SsdemBatch &batch,

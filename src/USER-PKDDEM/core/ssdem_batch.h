@@ -159,6 +159,8 @@ struct SsdemScanArrays {
   const double *radius = nullptr;
   const int *type = nullptr;
   int type_row = 0;    // a pair's parameter index: type[i] * type_row + type[j]
+  // >= 0 where every particle has one type: that pair's index (type is then not read per pair)
+  int one_param = -1;
   // the particles' IDs, in one of two widths: the lower ID of a pair is the law's p
   const std::int32_t *id32 = nullptr;
   const std::int64_t *id64 = nullptr;
