@@ -86,7 +86,7 @@ void eval_lanes(SsdemBatch &b, int lanes, const SsdemSphereArrays &arrays, const
   const double *slots = reinterpret_cast<const double *>(history);
 #pragma GCC ivdep
   for (int k = 0; k < lanes; k++) {
-    // the pair put in the law's order: two indices swapped, not the spheres' values read
+    // the pair put in the law's order by swapping its two indices (not the spheres' values)
     const bool swap = b.second_is_p[k] != 0;
     const int ip = swap ? b.second[k] : b.first[k], in = swap ? b.first[k] : b.second[k];
     const SsdemSphere p = spheres.sphere<kRates>(ip), n = spheres.sphere<kRates>(in);
@@ -562,15 +562,13 @@ void scan_list(const SsdemNeighborList &list_in, const SsdemScanArrays &arrays, 
 void PKDDEM_BATCH_SCAN(const SsdemNeighborList &list, const SsdemScanArrays &arrays,
                        SsdemBatch &batch, SsdemBatchSink sink, void *context)
 {
-  const bool one_type = arrays.one_param >= 0;
-  if (arrays.id64 && one_type)
-    scan_list<std::int64_t, true>(list, arrays, arrays.id64, batch, sink, context);
-  else if (arrays.id64)
-    scan_list<std::int64_t, false>(list, arrays, arrays.id64, batch, sink, context);
-  else if (one_type)
-    scan_list<std::int32_t, true>(list, arrays, arrays.id32, batch, sink, context);
-  else
-    scan_list<std::int32_t, false>(list, arrays, arrays.id32, batch, sink, context);
+  ssdem_dispatch<2>(arrays.one_param >= 0, [&](auto one_type) {
+    constexpr bool kOneType = decltype(one_type)::value;
+    if (arrays.id64)
+      scan_list<std::int64_t, kOneType>(list, arrays, arrays.id64, batch, sink, context);
+    else
+      scan_list<std::int32_t, kOneType>(list, arrays, arrays.id32, batch, sink, context);
+  });
 }
 
 void PKDDEM_BATCH_EVAL(const SsdemTerms &terms, SsdemBatch &batch,
