@@ -114,8 +114,8 @@ print "PKD volume $(vol:%.17g)"
 STRESS = tuple(f"c_sa[{k}]" for k in range(1, 7))
 
 
-# (run, newton, ranks): the three styles as LAMMPS's default has them, and ssdem with a full
-# neighbor list of owned pairs, its ghosts' shares dropped instead of sent to their owners
+# (run, newton, ranks): the three styles as LAMMPS's default has them, and ssdem with newton
+# off on 2 ranks (a pair with a ghost evaluated on both ranks, each keeping its own atom's share)
 BLOCK_RUNS = {"ssdem": ("ssdem", "on", 1), "hooke": ("hooke", "on", 1),
               "granular": ("granular", "on", 1), "ssdem_newton_off": ("ssdem", "off", 2)}
 
@@ -199,6 +199,12 @@ def max_rel_error(ref, other):
 def test_run0_virial_matches_stock():
     runs, values = block(), block_values()
     ref_p = [values["hooke"][f"p{k}"] for k in range(1, 7)]
+    ids = sorted(runs["hooke"][1])
+
+    def stresses(name):    # every atom's six components, in one order
+        return [runs[name][1][i][c] for i in ids for c in STRESS]
+
+    ref_stress = stresses("hooke")
     results = []
     for other in ("ssdem", "granular", "ssdem_newton_off"):
         v = values[other]
@@ -206,10 +212,7 @@ def test_run0_virial_matches_stock():
         # (the same contacts' r_ij F_ij, summed in other orders)
         err_p = max_rel_error(ref_p, [v[f"p{k}"] for k in range(1, 7)])
         # per-atom stress, each atom's six components against the largest in the block
-        ref_atoms = runs["hooke"][1]
-        scale_ = max(abs(row[c]) for row in ref_atoms.values() for c in STRESS)
-        err_a = max(abs(row[c] - runs[other][1][i][c]) for i, row in ref_atoms.items()
-                    for c in STRESS) / scale_
+        err_a = max_rel_error(ref_stress, stresses(other))
         # and the atoms' stresses sum to -P V (LAMMPS's stress/atom is pressure x volume)
         err_sum = max_rel_error([-p * v["volume"] for p in ref_p],
                                 [v[f"stress_sum{k}"] for k in range(1, 7)])
