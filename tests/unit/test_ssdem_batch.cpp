@@ -341,9 +341,11 @@ ListScene make_list_scene(unsigned seed)
     s.numneigh[i] = static_cast<int>(s.neighbors[i].size());
     s.firstneigh[i] = s.neighbors[i].data();
     s.first_entry.push_back(entries);
-    entries += s.numneigh[i];
+    // (each particle's entries a whole group: the padding, flag 0 and no slot, stays so)
+    entries += (s.numneigh[i] + kSsdemScanEntryGroup - 1) / kSsdemScanEntryGroup *
+        kSsdemScanEntryGroup;
   }
-  s.touching.resize(entries);
+  s.touching.assign(entries, 0);
   s.slot_of.assign(entries, -1);
   // stale values past slots_used: the scan must empty a slot it gives
   s.slots.resize(entries);
@@ -352,9 +354,12 @@ ListScene make_list_scene(unsigned seed)
     h.normal = {1.0, 0.0, 0.0};
   }
   std::vector<int> holders;
-  for (int k = 0; k < entries; k++) {
-    s.touching[k] = u(rng) < 0.4 ? 1 : 0;
-    if (s.touching[k] || u(rng) < 0.2) holders.push_back(k);
+  for (int ii = 0; ii < s.count; ii++) {
+    for (int jj = 0; jj < s.numneigh[s.ilist[ii]]; jj++) {
+      const int k = s.first_entry[ii] + jj;
+      s.touching[k] = u(rng) < 0.4 ? 1 : 0;
+      if (s.touching[k] || u(rng) < 0.2) holders.push_back(k);
+    }
   }
   std::shuffle(holders.begin(), holders.end(), rng);
   for (int k : holders) {

@@ -369,6 +369,7 @@ PKDDEM_HOT_INLINE int scan_avx512(const ScanFirst<Id> &p, const int *jlist, int 
 #if PKDDEM_SCAN_AVX2
 // Four pairs at a time, as scan_avx512 does eight: AVX2 has no compress instruction, so a
 // table of permutations, one per pattern of overlapping lanes, moves those lanes to the front.
+static_assert(kSsdemScanEntryGroup % 4 == 0, "the scan reads four entries' flags at once");
 struct CompressTable {
   int doubles[16][8];    // for 64-bit values: the 32-bit halves of the kept lanes, in order
   int ints[16][8];       // for 32-bit values in the low 4 lanes: the kept lanes, in order
@@ -476,21 +477,14 @@ PKDDEM_HOT_INLINE int scan_avx2(const ScanFirst<Id> &p, const int *jlist, int jn
     if (history) {
       const int entry = p.first_entry + jj;
       unsigned char *flags = a.touching + entry;
-      unsigned was = 0;
-      if (live_count == 4) {
-        unsigned four;
-        std::memcpy(&four, flags, 4);
-        was = ~static_cast<unsigned>(_mm_movemask_epi8(
-                  _mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(four)), _mm_setzero_si128()))) &
-            0xF;
-        four = kCompress.bytes[touch];
-        std::memcpy(flags, &four, 4);
-      } else {
-        for (int k = 0; k < live_count; k++) {
-          was |= (flags[k] != 0) << k;
-          flags[k] = touch >> k & 1;
-        }
-      }
+      // four flags at once (past the list's end, entries of i's group: 0, and kept so)
+      unsigned four;
+      std::memcpy(&four, flags, 4);
+      const unsigned was = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(
+                               _mm_cvtsi32_si128(static_cast<int>(four)), _mm_setzero_si128()))) &
+          live;
+      four = kCompress.bytes[touch];
+      std::memcpy(flags, &four, 4);
       end_contacts(a, entry, was & ~touch);
       slots = _mm_maskload_epi32(a.slot_of + entry, live_lanes);
       const unsigned fresh = touch &

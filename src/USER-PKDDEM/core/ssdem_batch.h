@@ -153,7 +153,11 @@ struct SsdemNeighborList {
 // pair that touches for the first time since the list was built gets the slot *slots_used,
 // emptied, and *slots_used grows by one: the slots hold the contacts only, in the order they
 // formed (the engine gives each list's old contacts theirs in list order), and need room for
-// one per entry. Without history (first_entry null) a pair's slot is its jj.
+// one per pair of the list. Without history (first_entry null) a pair's slot is its jj.
+// Each first_entry[ii] is a multiple of kSsdemScanEntryGroup, and the entries from ii's last
+// one up to the next multiple are ii's too, with touching 0 and slot_of -1 (the scan keeps
+// them so): a vector scan then reads and writes a group's flags at once, at a list's end too.
+constexpr int kSsdemScanEntryGroup = 4;
 struct SsdemScanArrays {
   const double *x = nullptr;
   const double *radius = nullptr;

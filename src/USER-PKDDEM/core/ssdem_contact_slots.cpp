@@ -11,13 +11,18 @@ void SsdemContactSlots::load(const SsdemNeighborList &list, int nlocal, const st
   first_entry_.resize(inum + 1);
   ilist_of_.assign(nlocal, -1);
   first_entry_[0] = 0;
+  int pairs = 0;
   for (int ii = 0; ii < inum; ii++) {
-    first_entry_[ii + 1] = first_entry_[ii] + list.numneigh[list.ilist[ii]];
+    const int numneigh = list.numneigh[list.ilist[ii]];
+    pairs += numneigh;
+    // (each particle's entries a whole group: ssdem_batch.h)
+    first_entry_[ii + 1] = first_entry_[ii] +
+        (numneigh + kSsdemScanEntryGroup - 1) / kSsdemScanEntryGroup * kSsdemScanEntryGroup;
     ilist_of_[list.ilist[ii]] = ii;
   }
   const int entries = first_entry_[inum];
-  // (slots past slots_used_ are emptied when a contact takes them)
-  if (static_cast<int>(slots_.size()) < entries) slots_.resize(entries);
+  // one slot per pair at most (slots past slots_used_ are emptied when a contact takes them)
+  if (static_cast<int>(slots_.size()) < pairs) slots_.resize(pairs);
   touching_.assign(entries, 0);
   slot_of_.assign(entries, -1);
   slots_used_ = 0;

@@ -60,7 +60,7 @@ class SsdemContactSlots {
   {
     return id64 ? id64[i] : id32[i];
   }
-  std::vector<SsdemHistory> slots_;    // room for one per entry
+  std::vector<SsdemHistory> slots_;    // room for one per pair of the list
   int slots_used_ = 0;
   std::vector<unsigned char> touching_;
   std::vector<int> slot_of_;          // per entry, or -1
