@@ -202,7 +202,10 @@ def test_unsupported_options_fail():
              DECK.format(pair_style="pair_style ssdem", extra="pair_modify shift yes")),
             ("gravity_energy_minimize",
              BARE.replace("run 0", "minimize 0 0 10 10").format(
-                 extra="create_atoms 1 single 0.5 0.5 0.8\nfix g all gravity/tree G 1.0\n"
+                 # (softened: unsoftened, the minimizer may bring the two atoms onto one
+                 # point, which is an ERROR; at what step depends on the CPU's rounding)
+                 extra="create_atoms 1 single 0.5 0.5 0.8\n"
+                       "fix g all gravity/tree G 1.0 softening plummer eps 0.05\n"
                        "fix_modify g energy yes"))):
         pkdtest.run(deck, f"docs/supported/{name}", timeout=60)
     return f"{n} ERRORs; pair_modify shift and fix_modify energy + minimize run"
