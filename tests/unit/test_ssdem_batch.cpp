@@ -342,8 +342,7 @@ ListScene make_list_scene(unsigned seed)
     s.firstneigh[i] = s.neighbors[i].data();
     s.first_entry.push_back(entries);
     // (each particle's entries a whole group: the padding, flag 0 and no slot, stays so)
-    entries += (s.numneigh[i] + kSsdemScanEntryGroup - 1) / kSsdemScanEntryGroup *
-        kSsdemScanEntryGroup;
+    entries += ssdem_scan_entries(s.numneigh[i]);
   }
   s.touching.assign(entries, 0);
   s.slot_of.assign(entries, -1);

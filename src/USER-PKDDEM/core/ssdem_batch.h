@@ -158,6 +158,11 @@ struct SsdemNeighborList {
 // one up to the next multiple are ii's too, with touching 0 and slot_of -1 (the scan keeps
 // them so): a vector scan then reads and writes a group's flags at once, at a list's end too.
 constexpr int kSsdemScanEntryGroup = 4;
+// The entries of a particle with `neighbors` neighbors in the list: whole groups.
+constexpr int ssdem_scan_entries(int neighbors)
+{
+  return (neighbors + kSsdemScanEntryGroup - 1) / kSsdemScanEntryGroup * kSsdemScanEntryGroup;
+}
 struct SsdemScanArrays {
   const double *x = nullptr;
   const double *radius = nullptr;

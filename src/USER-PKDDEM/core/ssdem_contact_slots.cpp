@@ -15,9 +15,7 @@ void SsdemContactSlots::load(const SsdemNeighborList &list, int nlocal, const st
   for (int ii = 0; ii < inum; ii++) {
     const int numneigh = list.numneigh[list.ilist[ii]];
     pairs += numneigh;
-    // (each particle's entries a whole group: ssdem_batch.h)
-    first_entry_[ii + 1] = first_entry_[ii] +
-        (numneigh + kSsdemScanEntryGroup - 1) / kSsdemScanEntryGroup * kSsdemScanEntryGroup;
+    first_entry_[ii + 1] = first_entry_[ii] + ssdem_scan_entries(numneigh);
     ilist_of_[list.ilist[ii]] = ii;
   }
   const int entries = first_entry_[inum];
