@@ -20,8 +20,8 @@
    ssdem_full / granular <= 0.4 (both), and the state fix's own cost <= 0.005 us per atom-step.
 2. "Error against run time": restitution error of a head-on two-sphere collision against
    h/tau (bench/ssdem_collision/in.collision), with the cost of a collision (--skip-collisions).
-Writes bench/results/ssdem_bench.md and bench/results/restitution_error.png; the LAMMPS logs
-go to bench/results/*.log (git-ignored).
+Writes bench/results/ssdem_bench.md (or --out) and bench/results/restitution_error.png; the
+LAMMPS logs go to bench/results/*.log (git-ignored).
 
 Usage: .venv/bin/python bench/run_ssdem_bench.py [--scenes settled chute] [--np 1 2]
            [--newton on off] [--builds generic x86-64-v3 x86-64-v4 ...] [--repeats 5] [--steps 1000]
@@ -506,6 +506,8 @@ def main():
     ap.add_argument("--fractions", type=int, nargs="+", default=[10, 20, 50, 100, 200],
                     help="tau/h values of the collision study")
     ap.add_argument("--skip-collisions", action="store_true")
+    ap.add_argument("--out", type=Path, default=RESULTS / "ssdem_bench.md",
+                    help="the tables (another machine's or build's beside the committed ones)")
     args = ap.parse_args()
     args.scenes = [s for s in SCENES if s in args.scenes]
     args.builds = [b for b in BUILDS if b in args.builds]
@@ -546,10 +548,9 @@ def main():
         collisions = run_collisions(args)
         plot(collisions, RESULTS / "restitution_error.png")
         print(f"wrote {(RESULTS / 'restitution_error.png').relative_to(ROOT)}")
-    md = RESULTS / "ssdem_bench.md"
-    write_markdown(args, builds, configs, stats, ratios, collisions, md, time.time() - start,
-                   commit)
-    print(f"wrote {md.relative_to(ROOT)}  ({time.time() - start:.0f} s in all)")
+    write_markdown(args, builds, configs, stats, ratios, collisions, args.out,
+                   time.time() - start, commit)
+    print(f"wrote {args.out}  ({time.time() - start:.0f} s in all)")
 
 
 if __name__ == "__main__":
