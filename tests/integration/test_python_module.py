@@ -91,7 +91,38 @@ def sourced_env_runs_a_collision():
     return restitution(proc)
 
 
+def wrapper_keeps_a_plugin_path_that_names_a_build():
+    """bin/lmp (bin/pkddem-env) adds this checkout's build/ to LAMMPS_PLUGIN_PATH only where the
+    path names no folder holding a pkddem plugin: another build, named there to compare two,
+    is the one loaded (with both, LAMMPS would keep the styles of the first folder)."""
+    other = pkdtest.WORK / "plugin_path_other_build"
+    plain = pkdtest.WORK / "plugin_path_no_plugin"
+    for folder in (other, plain):
+        folder.mkdir(parents=True, exist_ok=True)
+    link = other / "pkddemplugin.so"
+    link.unlink(missing_ok=True)
+    link.symlink_to(pkdtest.PLUGIN.resolve())
+    own = pkdtest.ROOT / "build"
+
+    def loaded_from(plugin_path):
+        env = pkdtest.env()
+        env["LAMMPS_PLUGIN_PATH"] = plugin_path
+        proc = subprocess.run([str(pkdtest.ROOT / "bin" / "lmp"), "-log", "none", "-nocite"],
+                              input="units si\npair_style ssdem\n", env=env,
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+        return [line.split(" from ")[1].strip() for line in proc.stdout.splitlines()
+                if line.startswith("Loaded ") and " from " in line and not line.startswith("Loaded 0")]
+
+    got = loaded_from(f"{plain}:{other}")
+    assert got == [str(other)], got
+    got = loaded_from(str(plain))
+    assert got == [str(own)], got
+    return f"named build kept ({other.name}); otherwise {own} first"
+
+
 if __name__ == "__main__":
     pkdtest.main([fresh_shell_runs_the_documented_command,
                   fresh_shell_runs_a_collision_with_a_material_file,
-                  sourced_env_runs_a_collision])
+                  sourced_env_runs_a_collision,
+                  wrapper_keeps_a_plugin_path_that_names_a_build])
