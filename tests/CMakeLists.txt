@@ -57,3 +57,8 @@ foreach(script ${PKDDEM_INTEGRATION_TESTS})
     SKIP_RETURN_CODE 77    # pkdtest.SKIP: a test that could not run here shows as skipped
     TIMEOUT 1800)
 endforeach()
+# The hopper runs on 2 MPI ranks for minutes, and MPICH's ranks spin while they wait: on a
+# 2-core machine a test run beside it under ctest -j2 slowed 10-20x (the python example, 7 s
+# alone, passed its 120 s guard in some clean-clone runs and not in others). Declared as using
+# two processors, it runs alone.
+set_tests_properties(integration.test_hopper PROPERTIES PROCESSORS 2)
