@@ -112,7 +112,8 @@ def wrapper_keeps_a_plugin_path_that_names_a_build():
                               capture_output=True, text=True, timeout=120)
         assert proc.returncode == 0, proc.stdout + proc.stderr
         return [line.split(" from ")[1].strip() for line in proc.stdout.splitlines()
-                if line.startswith("Loaded ") and " from " in line and not line.startswith("Loaded 0")]
+                if line.startswith("Loaded ") and " from " in line
+                and not line.startswith("Loaded 0")]
 
     got = loaded_from(f"{plain}:{other}")
     assert got == [str(other)], got
