@@ -39,11 +39,16 @@ import pkdtest  # noqa: E402
 TIMEOUT = 40          # seconds per case: every deck takes under 2 s when it works
 WORKERS = 2
 
-DUMP_COLUMNS = "id mass radius x y z vx vy vz fx fy fz omegax omegay omegaz"
+STATE_COLUMNS = "id mass radius x y z vx vy vz omegax omegay omegaz"
+DUMP_COLUMNS = STATE_COLUMNS + " fx fy fz"
 
 
 def dump(name):
-    return f"write_dump all custom {name}.dump {DUMP_COLUMNS} modify format float %.17g\n"
+    """A dump of every atom; "init" (written before the first run) leaves forces out, since
+    LAMMPS has not computed them yet and its force array holds whatever memory it was given
+    (a NaN at times, on 2 ranks)."""
+    columns = STATE_COLUMNS if name == "init" else DUMP_COLUMNS
+    return f"write_dump all custom {name}.dump {columns} modify format float %.17g\n"
 
 
 INF = "variable inf equal 1e300*1e300\n"                       # an equal-style inf
