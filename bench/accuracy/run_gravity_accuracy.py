@@ -39,7 +39,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 sys.path.insert(0, str(ROOT / "bench" / "gravity"))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
 import run_gravity_bench as grav  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
@@ -350,11 +350,7 @@ def main():
         part_b(report)
     elapsed = time.perf_counter() - t_start
     load1 = os.getloadavg()
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "src"],
-                      capture_output=True, text=True).stdout.strip():
-        commit += " with uncommitted changes in src/"
+    commit = git_commit_marked(ROOT)
     head = ["# Accuracy: fix gravity/tree's force error and energy drift", "",
             "Measured by `bench/accuracy/run_gravity_accuracy.py` (it asserts nothing).", "",
             "```", ".venv/bin/python bench/accuracy/run_gravity_accuracy.py " +

@@ -38,7 +38,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 sys.path.insert(0, str(ROOT / "bench" / "hsdem"))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
 from run_hsdem_bench import haff_fit, thermo_rows  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
@@ -398,11 +398,7 @@ def main():
         part_b(report)
     elapsed = time.perf_counter() - t_start
     load1 = os.getloadavg()
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "src"],
-                      capture_output=True, text=True).stdout.strip():
-        commit += " with uncommitted changes in src/"
+    commit = git_commit_marked(ROOT)
     head = ["# Accuracy: fix hsdem against its step, and against pair_style ssdem", "",
             "Measured by `bench/accuracy/run_hsdem_accuracy.py` (it asserts nothing).", "",
             "```", ".venv/bin/python bench/accuracy/run_hsdem_accuracy.py" +

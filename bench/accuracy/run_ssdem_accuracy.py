@@ -49,7 +49,7 @@ HERE = Path(__file__).resolve().parent
 BENCH = HERE.parent
 ROOT = BENCH.parent
 sys.path.insert(0, str(BENCH))
-from benchlib import cpu_name, plugin_snapshot  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, plugin_snapshot  # noqa: E402
 import run_ssdem_bench  # noqa: E402  (the head-on restitution measurement)
 
 LMP = ROOT / "bin" / "lmp"
@@ -546,20 +546,6 @@ def main():
 # ---------------------------------------------------------------------------------------------
 # output
 
-def commit():
-    try:
-        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True).stdout.strip()
-    except OSError:
-        return "unknown"
-
-
-def dirty():
-    out = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no",
-                          "src"], capture_output=True, text=True).stdout
-    return bool(out.strip())
-
-
 def get(d, key):
     return None if "refused" in d else d[key]
 
@@ -577,8 +563,7 @@ def write_markdown(res, path):
              f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores "
              f"({cpu_name()}), {run_ssdem_bench.lammps_version()}, contact blocks: "
              f"{res['build'] or 'unknown'} build (PKDDEM_BATCH_BUILD="
-             f"{os.environ.get('PKDDEM_BATCH_BUILD', 'unset')}), commit {commit()}"
-             f"{' with uncommitted changes in src/' if dirty() else ''} (plugin built "
+             f"{os.environ.get('PKDDEM_BATCH_BUILD', 'unset')}), commit {git_commit_marked(ROOT)} (plugin built "
              f"{res['plugin'][0]} UTC, md5 {res['plugin'][1][:12]}); 1 rank, serial; "
              f"{res['elapsed']:.0f} s in all. `refused`: the run stopped with an ERROR (the "
              f"timestep guard refuses h > tau/5 for some type pair or wall).\n")

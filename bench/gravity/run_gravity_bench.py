@@ -40,7 +40,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TARGETS_RMS_REBOUND = 1e-3    # issue targets: at rms 1e-3, >= 20x REBOUND's speed
@@ -336,7 +336,8 @@ def write_report(args, results, sizes, load_before, load_after, elapsed):
     lines = [f"# Gravity: force error against cost, one core: {SCENE_TITLES[args.scene]}", ""]
     cmd = "python bench/gravity/run_gravity_bench.py " + " ".join(sys.argv[1:])
     lines += [f"- Command: `{cmd.strip()}`",
-              f"- Date: {datetime.datetime.now().isoformat(timespec='minutes')}",
+              f"- Date: {datetime.datetime.now().isoformat(timespec='minutes')}, commit "
+              f"{git_commit_marked(ROOT)}",
               f"- CPU: {cpu_name()}, pinned to core {args.core}; {os.cpu_count()} cores",
               f"- Load average before / after: {load_before[0]:.2f} / {load_after[0]:.2f}"
               + (" (the machine was busy with other jobs: wall times are inflated; the"

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 DECKS = ROOT / "bench" / "hsdem"
@@ -381,7 +381,8 @@ def main():
             "```", ".venv/bin/python bench/hsdem/run_hsdem_bench.py" +
             (" --skip-a" if args.skip_a else "") + (" --skip-b" if args.skip_b else ""), "```",
             "",
-            f"* date: {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}",
+            f"* date: {datetime.datetime.now().strftime('%Y-%m-%d %H:%M')}, commit "
+            f"{git_commit_marked(ROOT)}",
             f"* CPU: {cpu_name()}, {os.cpu_count()} cores; every run on 1 core (1 MPI rank, "
             "OMP_NUM_THREADS=1)",
             f"* load average at start / end: {load0[0]:.2f} / {load1[0]:.2f}"

@@ -19,9 +19,7 @@ section "The horn as an STL mesh" of horn_results.md (the rest of the file is ke
 
 import argparse
 import math
-import platform
 import re
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -29,8 +27,11 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import make_horn_stl  # noqa: E402
 import run_sweeps  # noqa: E402  (its lmp() and env())
+sys.path.insert(0, str(run_sweeps.ROOT / "bench"))
+from benchlib import cpu_name, git_commit_marked  # noqa: E402
 
 HERE = run_sweeps.HERE
+OUTPUTS = ("examples/sampler/horn_results.md", "examples/sampler/horn.png")  # its own, rewritten
 
 
 def read(path):
@@ -51,21 +52,6 @@ def loop_time(log):
     m = [m for m in LOOP.finditer(text) if int(m.group(3)) > 0][-1]
     modify = re.search(r"^Modify\s*\|\s*\S+\s*\|\s*(\S+)", text[m.end():], re.M)
     return float(m.group(1)), int(m.group(2)), int(m.group(3)), float(modify.group(1))
-
-
-def cpu_model():
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            return line.split(":", 1)[1].strip()
-    return platform.processor() or "unknown CPU"
-
-
-def git_commit():
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=HERE, text=True,
-                              capture_output=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def build_time():
@@ -110,9 +96,10 @@ def run_mesh(args, work, v, bed):
     ref = rows[0]["last"]
     load1 = " ".join(Path("/proc/loadavg").read_text().split()[:3])
     lines = [MESH_SECTION, "",
-             f"{time.strftime('%Y-%m-%d %H:%M %Z')}, {cpu_model()} (load average "
+             f"{time.strftime('%Y-%m-%d %H:%M %Z')}, {cpu_name()} (load average "
              f"{load0} before, {load1} after: the 2 cores shared), {rows[0]['ranks']} MPI rank, "
-             f"git {git_commit()}, build/ of {build_time()}, the shot above (ssdem, "
+             f"git {git_commit_marked(run_sweeps.ROOT, outputs=OUTPUTS)}, build/ of "
+             f"{build_time()}, the shot above (ssdem, "
              f"{float(rows[0]['last'][0]) * 1e3:.2f} ms, {rows[0]['steps']} steps) on one bed, "
              f"run twice: with the analytic horn and with the horn as an STL mesh written by "
              f"make_horn_stl.py (radius {rh:g} m, length {lh:g} m; faceting error "
