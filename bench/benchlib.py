@@ -86,26 +86,78 @@ def startup_idle(binary, workdir, env):
     return max(0.0, min(idle))
 
 
-LOOP_TIME = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+LOOP_TIME = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+_LIGGGHTS_SECTION = re.compile(r"^(\w+)\s+time \(%\) = (\S+)")
+_COUNTS = {"neighbors": "Total # of neighbors = ", "builds": "Neighbor list builds = ",
+           "dangerous": "Dangerous builds = "}
+
+
+def _number(word):
+    try:
+        return float(word)
+    except ValueError:
+        return None
+
+
+def log_runs(text):
+    """Every run of a LAMMPS or LIGGGHTS log, in order, as a dict:
+    loop, ranks, steps, atoms (at the run's end): from its "Loop time" line;
+    cpu: its "% CPU use" (None where the log has none: LIGGGHTS 3.8);
+    sections: the seconds of each section of its breakdown, by the name the log prints
+      (LAMMPS: Pair Neigh Comm Output Modify Other, the avg column; LIGGGHTS 3.8: Pair Neigh
+      Comm Outpt Other, where Other holds the fixes);
+    neighbors, builds, dangerous: the counts printed after the breakdown (None if absent);
+    rows: its thermo rows, as dicts by the header's column names."""
+    runs, header, rows = [], None, []
+    loops = list(LOOP_TIME.finditer(text))
+    ends = [m.start() for m in loops[1:]] + [len(text)]    # a run's breakdown ends there
+    before = 0
+    for m, end in zip(loops, ends):
+        for line in text[before:m.start()].splitlines():
+            words = line.split()
+            if words[:1] == ["Step"]:
+                header, rows = words, []
+            elif header is not None and len(words) == len(header):
+                values = [_number(w) for w in words]
+                if None not in values:
+                    rows.append(dict(zip(header, values)))
+        run = {"loop": float(m.group(1)), "ranks": int(m.group(2)), "steps": int(m.group(3)),
+               "atoms": int(m.group(4)), "cpu": None, "sections": {}, "rows": rows}
+        run.update(dict.fromkeys(_COUNTS))
+        for line in text[m.end():end].splitlines():
+            cells = line.split("|")
+            liggghts = _LIGGGHTS_SECTION.match(line)
+            if len(cells) >= 3 and re.fullmatch(r"\w+", cells[0].strip()):
+                seconds = _number(cells[2].strip())    # min | avg | max ("Other": avg only)
+                if seconds is not None:
+                    run["sections"].setdefault(cells[0].strip(), seconds)
+            elif liggghts:
+                run["sections"].setdefault(liggghts.group(1), float(liggghts.group(2)))
+            elif run["cpu"] is None and re.match(r"^\S+% CPU use", line):
+                run["cpu"] = float(line.split("%")[0])
+            for key, label in _COUNTS.items():
+                if line.startswith(label) and run[key] is None:
+                    run[key] = int(line[len(label):].split()[0])
+        runs.append(run)
+        header, rows, before = None, [], m.end()    # the next run's rows follow this line
+    return runs
+
+
+def last_timed_run(text):
+    """The last run with steps > 0 of a log (log_runs): not a "run 0" that only sets up."""
+    runs = [run for run in log_runs(text) if run["steps"] > 0]
+    if not runs:
+        raise ValueError("no Loop time in log")
+    return runs[-1]
 
 
 def loop_breakdown(text):
-    """The last run with steps > 0 of a LAMMPS or LIGGGHTS log: {loop, ranks, steps, atoms} and
-    the seconds of each section of its breakdown (LAMMPS: Pair Neigh Comm Output Modify Other,
-    the avg column; LIGGGHTS 3.8: Pair Neigh Comm Outpt Other, where Other holds the fixes)."""
-    loops = [m for m in LOOP_TIME.finditer(text) if int(m.group(3)) > 0]
-    if not loops:
-        raise ValueError("no Loop time in log")
-    m = loops[-1]
-    out = {"loop": float(m.group(1)), "ranks": int(m.group(2)), "steps": int(m.group(3)),
-           "atoms": int(m.group(4))}
-    rest = text[m.end():]
-    for name, sec in re.findall(r"^(\w+)\s*\|\s*\S+\s*\|\s*(\S+)\s*\|", rest, re.M):
-        out.setdefault(name.lower(), float(sec))      # LAMMPS: min | avg | max | ...
-    for name, sec in re.findall(r"^(\w+)\s+time \(%\) = (\S+)", rest, re.M):
-        out.setdefault(name.lower(), float(sec))      # LIGGGHTS: Name time (%) = s (pct)
-    cpu = re.search(r"^(\S+)% CPU use", rest, re.M)
-    out["cpu"] = float(cpu.group(1)) if cpu else float("nan")
+    """last_timed_run(text), flat: {loop, ranks, steps, atoms, cpu (NaN where not printed),
+    neighbors, builds, dangerous} and each section's seconds under its name in lower case."""
+    run = last_timed_run(text)
+    out = {k: v for k, v in run.items() if k not in ("sections", "rows")}
+    out["cpu"] = float("nan") if run["cpu"] is None else run["cpu"]
+    out.update((name.lower(), seconds) for name, seconds in run["sections"].items())
     return out
 
 

@@ -36,7 +36,7 @@ sys.path.insert(0, os.path.join(ROOT, "examples", "hopper"))
 import run_beverloo as rb  # noqa: E402  (steady_rate, beverloo, S12's fit, d and rho)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchlib import cpu_name  # noqa: E402
+from benchlib import cpu_name, log_runs  # noqa: E402
 
 LMP = os.path.join(ROOT, "bin", "lmp")
 MPIRUN = os.path.join(ROOT, ".venv", "bin", "mpirun")
@@ -88,54 +88,22 @@ def run(engine, D, args):
     return wall, min(c for c in cpus if c is not None)
 
 
-LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-SECTION = re.compile(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|")
-CPU = re.compile(r"^(\S+)% CPU use")
-
-
 def parse_log(path):
-    """The runs of a log: for each, steps, loop time, atoms (thermo rows), breakdown, % CPU,
-    and the thermo rows themselves (dicts)."""
-    runs, header, rows = [], None, []
-    lines = open(path).read().splitlines()
-    for i, line in enumerate(lines):
-        s = line.split()
-        if s[:1] == ["Step"]:
-            header, rows = s, []
-            continue
-        if header is not None and len(s) == len(header):
-            try:
-                rows.append(dict(zip(header, (float(v) for v in s))))
-                continue
-            except ValueError:
-                pass
-        m = LOOP.match(line)
-        if m:
-            run_ = {"loop": float(m.group(1)), "np": int(m.group(2)), "steps": int(m.group(3)),
-                    "atoms_end": int(m.group(4)), "rows": rows, "sections": {}, "cpu": None}
-            for l2 in lines[i + 1:i + 16]:
-                c = CPU.match(l2)
-                if c:
-                    run_["cpu"] = float(c.group(1))
-                sec = SECTION.match(l2)
-                if sec:   # "Pair | min | avg | max | %varavg | %total" ("Other" has only avg)
-                    run_["sections"][sec.group(1)] = float(l2.split("|")[2])
-            runs.append(run_)
-            header, rows = None, []
-    return runs
+    """The runs of a log (benchlib.log_runs)."""
+    return log_runs(Path(path).read_text())
 
 
 def mean_atoms(run_):
     """Atoms averaged over the run's steps (trapezoid over the thermo rows)."""
     rows = run_["rows"]
     if len(rows) < 2:
-        return float(run_["atoms_end"])
+        return float(run_["atoms"])
     st = np.array([r["Step"] for r in rows])
     at = np.array([r["Atoms"] for r in rows])
     # the run ends at its last step (fix halt may stop it between thermo rows)
     end = st[0] + run_["steps"]
     if st[-1] < end:
-        st, at = np.append(st, end), np.append(at, run_["atoms_end"])
+        st, at = np.append(st, end), np.append(at, run_["atoms"])
     return float(np.trapezoid(at, st) / (st[-1] - st[0])) if st[-1] > st[0] else float(at[0])
 
 
@@ -172,7 +140,7 @@ def analyse(engine, D, args):
         lt = sum(r["loop"] for r in settle)
         res["fill_steps"], res["fill_loop"] = st, lt
         res["fill_step_ms"] = 1e3 * lt / st
-        res["fill_us_as"] = 1e6 * lt / (st * settle[-1]["atoms_end"])
+        res["fill_us_as"] = 1e6 * lt / (st * settle[-1]["atoms"])
         res["fill_cpu"] = min(r["cpu"] or 100.0 for r in settle)
     row0 = runs[k0]["rows"][0] if runs[k0]["rows"] else {}
     fl = row0.get("f_floor[3]", row0.get("c_floorf[3]"))

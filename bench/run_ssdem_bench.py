@@ -39,7 +39,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from benchlib import cpu_flags, cpu_name, git_commit_marked, run_on_own_core  # noqa: E402
+from benchlib import (cpu_flags, cpu_name, git_commit_marked, loop_breakdown,  # noqa: E402
+                      run_on_own_core)
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"
@@ -105,32 +106,11 @@ def build_env(build):
 def parse_timing(text):
     """Timing of the last run in a log: loop time, steps, atoms, procs and section averages,
     neighbor list builds, the build of ssdem's contact blocks and the deck's BENCH line."""
-    loops = list(re.finditer(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms",
-                             text))
-    loops = [m for m in loops if int(m.group(3)) > 0]    # not the "run 0" that counts contacts
-    if not loops:
-        raise ValueError("no Loop time in log")
-    m = loops[-1]
-    out = {"loop": float(m.group(1)), "procs": int(m.group(2)), "steps": int(m.group(3)),
-           "atoms": int(m.group(4))}
-    rest = text[m.end():]
-    cpu = re.search(r"^(\S+)% CPU use", rest, re.M)
-    out["cpu"] = float(cpu.group(1)) if cpu else float("nan")
-    for sec in SECTIONS:
-        s = re.search(rf"^{sec}\s*\|\s*(\S+)\s*\|\s*(\S+)\s*\|\s*(\S+)", rest, re.M)
-        if s:
-            out[sec] = float(s.group(2))    # the avg column (Other has only avg)
-        elif sec == "Other":
-            s = re.search(r"^Other\s*\|\s*\|\s*(\S+)", rest, re.M)
-            out[sec] = float(s.group(1)) if s else 0.0
-        else:
-            out[sec] = 0.0
-    n = re.search(r"Total # of neighbors = (\d+)", rest)
-    out["neighbors"] = int(n.group(1)) if n else None
-    b = re.search(r"Neighbor list builds = (\d+)", rest)    # over the timed run only
-    out["builds"] = int(b.group(1)) if b else None
-    d = re.search(r"Dangerous builds = (\d+)", rest)
-    out["dangerous"] = int(d.group(1)) if d else None
+    t = loop_breakdown(text)    # the last run with steps: not the "run 0" that counts contacts
+    out = {"loop": t["loop"], "procs": t["ranks"], "steps": t["steps"], "atoms": t["atoms"],
+           "cpu": t["cpu"], "neighbors": t["neighbors"], "builds": t["builds"],
+           "dangerous": t["dangerous"]}    # the counts: over the timed run only
+    out.update((sec, t.get(sec.lower(), 0.0)) for sec in SECTIONS)
     out["warnings"] = len(re.findall(r"^WARNING", text, re.M))
     ran = BUILD_RAN.search(text)
     out["build_ran"] = ran.group(1) if ran else None

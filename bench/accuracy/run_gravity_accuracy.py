@@ -24,7 +24,6 @@ import argparse
 import datetime
 import math
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -39,7 +38,7 @@ import numpy as np  # noqa: E402
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 sys.path.insert(0, str(ROOT / "bench" / "gravity"))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, log_runs  # noqa: E402
 import run_gravity_bench as grav  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
@@ -239,8 +238,8 @@ def drift_run(data, theta, order, dt):
     rows = np.array(rows)
     e = rows[:, 4]
     rel = np.abs(e - e[0]) / abs(e[0])
-    loop = float(re.findall(r"Loop time of (\S+) on", text)[-1])
-    cpu = float(re.findall(r"(\S+)% CPU use", text)[-1]) / 100 * loop
+    last = log_runs(text)[-1]
+    loop, cpu = last["loop"], last["cpu"] / 100 * last["loop"]
     return dict(theta=theta, order=order, h=dt, t=rows[:, 1], rel=rel, end=float(rel[-1]),
                 max=float(rel.max()), e0=float(e[0]), ke0=float(rows[0, 2]),
                 pe0=float(rows[0, 3]), cpu=cpu)

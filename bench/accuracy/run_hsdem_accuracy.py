@@ -38,7 +38,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "bench"))
 sys.path.insert(0, str(ROOT / "bench" / "hsdem"))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, log_runs  # noqa: E402
 from run_hsdem_bench import haff_fit, thermo_rows  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
@@ -79,10 +79,9 @@ def lammps(deck, log, variables):
         err = [l for l in (text + p.stdout + p.stderr).splitlines() if "ERROR" in l]
         sys.exit(f"LAMMPS failed ({p.returncode}): {' '.join(cmd)}\n" +
                  ("\n".join(err) or (text + p.stderr)[-2000:]))
-    loops = re.findall(r"Loop time of (\S+) on", text)
-    cpus = re.findall(r"(\S+)% CPU use", text)
-    loop = float(loops[-1]) if loops else 0.0
-    cpu = loop * float(cpus[-1]) / 100 if cpus else loop
+    runs = log_runs(text)
+    loop = runs[-1]["loop"] if runs else 0.0
+    cpu = loop * runs[-1]["cpu"] / 100 if runs and runs[-1]["cpu"] is not None else loop
     return text, loop, cpu
 
 

@@ -49,7 +49,7 @@ HERE = Path(__file__).resolve().parent
 BENCH = HERE.parent
 ROOT = BENCH.parent
 sys.path.insert(0, str(BENCH))
-from benchlib import cpu_name, git_commit_marked, plugin_snapshot  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, log_runs, plugin_snapshot  # noqa: E402
 import run_ssdem_bench  # noqa: E402  (the head-on restitution measurement)
 
 LMP = ROOT / "bin" / "lmp"
@@ -85,17 +85,12 @@ class Refused(Exception):
 
 
 def parse_cost(text):
-    """Summed Loop time (s), CPU time (Loop x % CPU use), steps and atoms of a log's runs."""
-    loop = cpu = 0.0
-    steps = 0
-    atoms = 0
-    for m in re.finditer(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms"
-                         r"\s+(\S+)% CPU use", text):
-        loop += float(m.group(1))
-        cpu += float(m.group(1)) * float(m.group(4)) / 100.0
-        steps += int(m.group(2))
-        atoms = int(m.group(3))
-    return {"loop": loop, "cpu": cpu, "steps": steps, "atoms": atoms}
+    """Summed Loop time (s), CPU time (Loop x % CPU use), steps and atoms (the last run's) of a
+    log's runs with steps (a "run 0" prints no CPU use)."""
+    runs = [run for run in log_runs(text) if run["cpu"] is not None]
+    return {"loop": sum(run["loop"] for run in runs),
+            "cpu": sum(run["loop"] * run["cpu"] / 100.0 for run in runs),
+            "steps": sum(run["steps"] for run in runs), "atoms": runs[-1]["atoms"] if runs else 0}
 
 
 def lammps(deck, name, params=None, variables=None):

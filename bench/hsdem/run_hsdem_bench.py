@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, log_runs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 DECKS = ROOT / "bench" / "hsdem"
@@ -67,7 +67,7 @@ def lammps(deck, log, variables):
 
 
 def loop_time(text):
-    return float(re.findall(r"Loop time of (\S+) on", text)[-1])
+    return log_runs(text)[-1]["loop"]
 
 
 def thermo_rows(text, ncol):

@@ -53,7 +53,7 @@ import pkdtest  # noqa: E402
 import liggghts_engine as tl  # noqa: E402  (engines' environments, decks' heads, dump lines)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from benchlib import cpu_name, run_on_own_core, run_timed  # noqa: E402
+from benchlib import cpu_name, last_timed_run, run_on_own_core, run_timed  # noqa: E402
 from benchlib import startup_idle as benchlib_startup_idle  # noqa: E402
 
 RESULTS = ROOT / "bench" / "results"
@@ -159,34 +159,16 @@ def liggghts_bed_deck(style, floor, warmup, steps, check_dump=None):
 # ---------------------------------------------------------------------------------------------
 # running and timing
 
-LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-
-
-def parse_log(text, engine):
-    """The last run with steps > 0: loop and Pair seconds, atoms, steps, neighbors, list builds,
-    and the last thermo row (step atoms ke rke zmax)."""
-    loops = [m for m in LOOP.finditer(text) if int(m.group(3)) > 0]
-    if not loops:
-        raise ValueError("no Loop time in log")
-    m = loops[-1]
-    out = {"loop": float(m.group(1)), "steps": int(m.group(3)), "atoms": int(m.group(4))}
-    rest = text[m.end():]
-    if engine == "lammps":
-        s = re.search(r"^Pair\s*\|\s*(\S+)\s*\|\s*(\S+)", rest, re.M)
-        out["pair"] = float(s.group(2))     # the avg column
-    else:
-        s = re.search(r"^Pair\s+time \(%\) = (\S+)", rest, re.M)
-        out["pair"] = float(s.group(1))
-    n = re.search(r"Total # of neighbors = (\d+)", rest)
-    out["neighbors"] = int(n.group(1)) if n else None
-    bld = re.search(r"Neighbor list builds = (\d+)", rest)
-    out["builds"] = int(bld.group(1)) if bld else None
-    before = text[:m.start()].splitlines()
-    row = next(ln.split() for ln in reversed(before) if re.match(r"^\s*\d+\s+\d+\s", ln))
-    out["ke"], out["rke"], out["zmax"] = (float(v) for v in row[2:5])
+def parse_log(text):
+    """The last run with steps > 0 (benchlib.last_timed_run): loop and Pair seconds, atoms,
+    steps, neighbors, list builds, LAMMPS's % CPU of the loop itself (NaN for LIGGGHTS), and
+    the run's last thermo row (step atoms ke rke zmax)."""
+    run = last_timed_run(text)
+    out = {key: run[key] for key in ("loop", "steps", "atoms", "neighbors", "builds")}
+    out["pair"] = run["sections"]["Pair"]
+    out["ke"], out["rke"], out["zmax"] = list(run["rows"][-1].values())[2:5]
     out["warnings"] = len(re.findall(r"^WARNING", text, re.M))
-    cpu = re.search(r"^(\S+)% CPU use", rest, re.M)     # LAMMPS's, of the loop itself
-    out["cpu"] = float(cpu.group(1)) if cpu else float("nan")
+    out["cpu"] = float("nan") if run["cpu"] is None else run["cpu"]
     return out
 
 
@@ -209,7 +191,7 @@ def run_config(cfg, rep, args):
         deck.write_text(liggghts_bed_deck(style, floor, args.warmup, args.steps))
         cmd = [str(LIGGGHTS), "-in", str(deck), "-log", str(log), "-screen", "none"]
         cpu = run_timed(cmd, WORKDIR, tl.liggghts_env(), args.idle)
-    t = parse_log(log.read_text(), engine)
+    t = parse_log(log.read_text())
     if engine == "liggghts":
         t["cpu"] = cpu
     return t
@@ -477,8 +459,6 @@ def run_dense(args):
 # ---------------------------------------------------------------------------------------------
 # the first, small case (--small): a periodic 2048-atom block without a floor or gravity
 
-SMALL_LOOP = re.compile(r"Loop time of (\S+) on \d+ procs for (\d+) steps with (\d+) atoms")
-
 KN, EN, ET, MUS, MUR, MUT = 100.0, 0.8, 0.8, 0.5, 0.05, 0.05
 KT = 2.0 / 7.0 * KN
 RHO, D0 = 2500.0, 1.0e-3
@@ -535,8 +515,8 @@ def small_deck(engine, style, warmup, steps):
 
 def small_timed(workdir, log):
     text = (workdir / log).read_text()
-    t, steps, natoms = [(float(a), int(b), int(c)) for a, b, c in SMALL_LOOP.findall(text)][-1]
-    return 1e6 * t / (steps * natoms)
+    run = last_timed_run(text)
+    return 1e6 * run["loop"] / (run["steps"] * run["atoms"])
 
 
 def run_small(args):

@@ -16,7 +16,7 @@ sys.path.insert(0, HERE)
 import run_beverloo as rb  # noqa: E402  (the launcher and lmp)
 
 sys.path.insert(0, os.path.join(ROOT, "bench"))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, log_runs  # noqa: E402
 
 SETTLED_DUMPS = ("dump.settled.particles", "dump.settled.network")
 
@@ -72,20 +72,19 @@ def loop_times(folder, D):
     their cores with other work)."""
     fill, discharge = [0.0, 0, 0.0, float("nan")], [0.0, 0, 0.0, float("nan")]
     part, atoms_before = fill, None
-    for line in open(log_path(folder, D)):
-        if "% CPU use with" in line and part[1] > 0:
-            part[3] = float(line.split("%")[0])
-        if line.startswith("Loop time of"):
-            s = line.split()
-            seconds, steps, atoms = float(s[3]), int(s[8]), int(s[11])
-            start = atoms if atoms_before is None else atoms_before
-            atoms_before = atoms
-            if steps == 0:
-                part = discharge
-                continue
-            part[0] += seconds
-            part[1] += steps
-            part[2] += steps * 0.5 * (start + atoms)
+    with open(log_path(folder, D)) as f:
+        runs = log_runs(f.read())
+    for run in runs:
+        start = run["atoms"] if atoms_before is None else atoms_before
+        atoms_before = run["atoms"]
+        if run["steps"] == 0:
+            part = discharge
+            continue
+        part[0] += run["loop"]
+        part[1] += run["steps"]
+        part[2] += run["steps"] * 0.5 * (start + run["atoms"])
+        if run["cpu"] is not None:
+            part[3] = run["cpu"]
     return fill, discharge
 
 

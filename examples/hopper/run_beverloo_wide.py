@@ -36,6 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import hopper_runs as hr  # noqa: E402  (one run in a folder of its own)
 import run_beverloo as rb  # noqa: E402  (steady_rate, fit_beverloo, S12's C and k)
+from benchlib import log_runs  # noqa: E402  (bench/ is on the path hopper_runs sets)
 
 RUNS = os.path.join(HERE, "beverloo_wide")
 BEDS = os.path.join(RUNS, "beds")
@@ -75,10 +76,11 @@ def run(seed, ratio, np_):
 
 def bed_height(folder, D):
     """The settled bed's top (in d) from the thermo row written as the hole opens (c_ztop)."""
-    lines = open(hr.log_path(folder, D)).read().splitlines()
-    for i, line in enumerate(lines):
-        if line.startswith("Loop time of") and " for 0 steps " in line:
-            return float(lines[i - 1].split()[4]) / rb.d
+    with open(hr.log_path(folder, D)) as f:
+        runs = log_runs(f.read())
+    for run in runs:
+        if run["steps"] == 0 and run["rows"]:
+            return run["rows"][-1]["c_ztop"] / rb.d
     return float("nan")
 
 

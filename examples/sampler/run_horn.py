@@ -19,7 +19,6 @@ section "The horn as an STL mesh" of horn_results.md (the rest of the file is ke
 
 import argparse
 import math
-import re
 import sys
 import time
 from pathlib import Path
@@ -28,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import make_horn_stl  # noqa: E402
 import run_sweeps  # noqa: E402  (its lmp() and env())
 sys.path.insert(0, str(run_sweeps.ROOT / "bench"))
-from benchlib import cpu_name, git_commit_marked  # noqa: E402
+from benchlib import cpu_name, git_commit_marked, last_timed_run  # noqa: E402
 
 HERE = run_sweeps.HERE
 OUTPUTS = ("examples/sampler/horn_results.md", "examples/sampler/horn.png")  # its own, rewritten
@@ -41,17 +40,14 @@ def read(path):
     return meta, rows
 
 
-LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 MESH_SECTION = "## The horn as an STL mesh (run_horn.py --mesh)"
 
 
 def loop_time(log):
     """(seconds, ranks, steps) of the last run with steps in a LAMMPS log, and the Modify
     time (the fixes: the walls, the integrator, gravity) of its breakdown."""
-    text = log.read_text()
-    m = [m for m in LOOP.finditer(text) if int(m.group(3)) > 0][-1]
-    modify = re.search(r"^Modify\s*\|\s*\S+\s*\|\s*(\S+)", text[m.end():], re.M)
-    return float(m.group(1)), int(m.group(2)), int(m.group(3)), float(modify.group(1))
+    run = last_timed_run(log.read_text())
+    return run["loop"], run["ranks"], run["steps"], run["sections"]["Modify"]
 
 
 def build_time():
