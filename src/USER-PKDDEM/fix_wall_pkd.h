@@ -7,6 +7,7 @@
 #include "engine/engine_compat.h"
 #include "engine/fix_per_atom_state.h"
 #include "fix.h"
+#include "ssdem_wall_link.h"
 
 #include "core/mesh_surface.h"
 #include "core/ssdem_contact.h"
@@ -20,7 +21,7 @@ namespace LAMMPS_NS {
 
 class PairSSDEM;
 
-class FixWallPkd : public FixPerAtomState {
+class FixWallPkd : public FixPerAtomState, public SsdemWallTimestep {
  public:
   FixWallPkd(class LAMMPS *, int, char **);
   ~FixWallPkd() override;
@@ -37,13 +38,13 @@ class FixWallPkd : public FixPerAtomState {
   // soft-contact forces and needs no pair style.
   void make_hard();
   const std::vector<pkddem::WallSpec> &wall_specs() const { return walls; }
-  // "wall 2 (cylinder-finite) of fix wall/pkd ID", for messages; w counts from 0
-  std::string describe_wall(std::size_t w) const;
-  // for pair ssdem's timestep and speed checks (nothing for hard walls): particle type t's
-  // shortest contact time per sqrt(mass) against these walls (0: none), the wall that gives it
-  // and their material; and a bound of how fast the walls' surfaces approach a sphere
-  double contact_time_factor(int t, std::size_t &wall, pkddem::SsdemMaterial &material) const;
-  double approach_speed_bound() const { return hard ? 0.0 : wall_speed_bound; }
+  // SsdemWallTimestep: for pair ssdem's timestep and speed checks (and describe_wall for
+  // messages of fix hsdem's and this fix's own)
+  std::string timestep_command() const override { return std::string("Fix wall/pkd ") + id; }
+  std::string describe_wall(std::size_t w) const override;
+  double contact_time_factor(int t, std::size_t &wall,
+                             pkddem::SsdemMaterial &material) const override;
+  double approach_speed_bound() const override { return hard ? 0.0 : wall_speed_bound; }
   // compute wall/pkd/atom asks at its init: from then on each step keeps, per local atom, its
   // number of contacts with these walls and the force they exert on it (a scene without the
   // compute keeps nothing)

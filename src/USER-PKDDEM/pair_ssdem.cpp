@@ -3,8 +3,8 @@
    commands and restart files onto it. */
 
 #include "pair_ssdem.h"
+#include "ssdem_wall_link.h"
 
-#include "fix_wall_pkd.h"
 #include "pkddem_citations.h"
 
 #include "core/keyword_list.h"
@@ -388,9 +388,9 @@ void PairSSDEM::check_timestep()
   const double *lightest = check_global.data();
   const double dt = update->dt;
 
-  std::vector<FixWallPkd *> walls;
+  std::vector<const SsdemWallTimestep *> walls;    // fix wall/pkd's: walls with this law
   for (Fix *ifix : pkdcompat::fix_list(modify))
-    if (auto *wall = dynamic_cast<FixWallPkd *>(ifix)) walls.push_back(wall);
+    if (auto *wall = dynamic_cast<const SsdemWallTimestep *>(ifix)) walls.push_back(wall);
 
   // only what may have got worse: a type with lighter spheres than checked, or a new timestep
   const bool new_dt = dt != checked_dt;
@@ -427,13 +427,13 @@ void PairSSDEM::check_timestep()
               "the reduced mass of their lightest spheres", mu);
       }
     }
-    for (FixWallPkd *wall : walls) {
+    for (const SsdemWallTimestep *wall : walls) {
       for (int t = 1; t <= ntypes; t++) {
         std::size_t w = 0;
         SsdemMaterial m;
         const double factor = changed(t) ? wall->contact_time_factor(t, w, m) : 0.0;
         if (factor <= 0.0) continue;
-        judge(std::string("Fix wall/pkd ") + wall->id,
+        judge(wall->timestep_command(),
               "atom type " + std::to_string(t) + " against " + wall->describe_wall(w),
               factor * std::sqrt(lightest[t]), m.kn, m.en, "the type's lightest sphere's mass",
               lightest[t]);
@@ -448,7 +448,8 @@ void PairSSDEM::check_timestep()
   const double v_max = std::sqrt(std::max(0.0, -check_global[ntypes + 2]));
   const double s_min = check_global[ntypes + 1];
   double v_wall = 0.0;
-  for (FixWallPkd *wall : walls) v_wall = std::max(v_wall, wall->approach_speed_bound());
+  for (const SsdemWallTimestep *wall : walls)
+    v_wall = std::max(v_wall, wall->approach_speed_bound());
   const double travel = (v_max + v_wall) * dt;
   if (!speed_warned && s_min < big && travel > SPEED_STEP_FRACTION * s_min) {
     speed_warned = true;
