@@ -17,6 +17,10 @@ ROOT = Path(os.environ.get("PKDDEM_ROOT", Path(__file__).resolve().parents[2]))
 BUILD = Path(os.environ.get("PKDDEM_BUILD", ROOT / "build"))
 LMP = Path(os.environ.get("PKDDEM_LMP", ROOT / "bin" / "lmp"))
 MPIRUN = Path(os.environ.get("PKDDEM_MPIRUN", ROOT / ".venv" / "bin" / "mpirun"))
+# A command each LAMMPS runs under, inside mpirun (valgrind, for scripts/memcheck.py), and the
+# factor it stretches the runs' time limits by
+LMP_PREFIX = shlex.split(os.environ.get("PKDDEM_LMP_PREFIX", ""))
+TIMEOUT_SCALE = float(os.environ.get("PKDDEM_TIMEOUT_SCALE", "1"))
 PLUGIN = BUILD / "pkddemplugin.so"
 WORK = Path(os.environ.get("PKDDEM_WORK", ROOT / "tests" / "integration" / "work"))
 # Options for the launcher before -np (Open MPI run as root: --allow-run-as-root --oversubscribe).
@@ -192,6 +196,13 @@ def env():
     return e
 
 
+def lmp_command(args, nprocs=1):
+    """The command line that runs LAMMPS with `args` on nprocs MPI ranks (mpirun for more than
+    one), under LMP_PREFIX where one is set."""
+    cmd = LMP_PREFIX + [str(LMP)] + list(args)
+    return [str(MPIRUN)] + MPIRUN_ARGS + ["-np", str(nprocs)] + cmd if nprocs > 1 else cmd
+
+
 def run(deck, name, nprocs=1, timeout=600, files=None, check=True, cite=None):
     """Runs deck (text) in WORK/name with nprocs MPI ranks. files: {filename: text} written
     beside it. check=True raises if LAMMPS fails. cite: None runs with -nocite (no citation
@@ -202,12 +213,10 @@ def run(deck, name, nprocs=1, timeout=600, files=None, check=True, cite=None):
     (workdir / "in.deck").write_text((f"plugin load {PLUGIN}\n" if PLUGIN_LOAD else "") + deck)
     for fname, text in (files or {}).items():
         (workdir / fname).write_text(text)
-    cmd = [str(LMP), "-in", "in.deck", "-log", "log.lammps"]
-    cmd += ["-cite", cite] if cite else ["-nocite"]
-    if nprocs > 1:
-        cmd = [str(MPIRUN)] + MPIRUN_ARGS + ["-np", str(nprocs)] + cmd
+    cmd = lmp_command(["-in", "in.deck", "-log", "log.lammps"]
+                      + (["-cite", cite] if cite else ["-nocite"]), nprocs)
     proc = subprocess.run(cmd, cwd=workdir, env=env(), capture_output=True, text=True,
-                          timeout=timeout, stdin=subprocess.DEVNULL)
+                          timeout=timeout * TIMEOUT_SCALE, stdin=subprocess.DEVNULL)
     result = Run(proc, workdir)
     if check and result.returncode != 0:
         raise AssertionError(f"LAMMPS failed ({result.returncode}) in {workdir}:\n"

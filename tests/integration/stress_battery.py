@@ -36,7 +36,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import pkdtest  # noqa: E402
 
-TIMEOUT = 40          # seconds per case: every deck takes under 2 s when it works
+TIMEOUT = 40 * pkdtest.TIMEOUT_SCALE    # seconds per case: every deck takes under 2 s here
 WORKERS = 2
 
 STATE_COLUMNS = "id mass radius x y z vx vy vz omegax omegay omegaz"
@@ -180,9 +180,7 @@ def run_case(case):
     (workdir / "in.deck").write_text(case.deck)
     for fname, text in case.files.items():
         (workdir / fname).write_text(text)
-    cmd = [str(pkdtest.LMP), "-in", "in.deck", "-log", "log.lammps", "-nocite"]
-    if case.nprocs > 1:
-        cmd = [str(pkdtest.MPIRUN)] + pkdtest.MPIRUN_ARGS + ["-np", str(case.nprocs)] + cmd
+    cmd = pkdtest.lmp_command(["-in", "in.deck", "-log", "log.lammps", "-nocite"], case.nprocs)
     proc = subprocess.Popen(cmd, cwd=workdir, env=pkdtest.env(), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL,
                             start_new_session=True)

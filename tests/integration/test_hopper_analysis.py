@@ -175,7 +175,7 @@ def deck_takes_its_variables():
     given = {"Rd": 3, "Hd": 6, "D": 0.06, "tdis": 0.01, "traj_frames": 0, "kn": 3e4, "kt": 5000,
              "en": 0.7, "et": 0.9, "mus": 0.37, "mur": 0.1, "mut": 0.2, "g": 4.905, "hfac": 45,
              "tdrag": 0.05}
-    cmd = [str(pkdtest.LMP), "-in", "in.hopper", "-log", "log.lammps", "-screen", "none"]
+    cmd = pkdtest.lmp_command(["-in", "in.hopper", "-log", "log.lammps", "-screen", "none"])
     for name, value in given.items():
         cmd += ["-var", name, str(value)]
     proc = subprocess.run(cmd, cwd=work, env=pkdtest.env(), capture_output=True, text=True,
