@@ -6,12 +6,12 @@ pkddem's own code. Not part of the default suite: about 20 minutes for the defau
 
     .venv/bin/python scripts/memcheck.py [TEST ...]      (TEST: test_single, test_friction, ...)
 
-It builds build-memcheck/ (or --build DIR; Release with -g; the gravity kernels built as their baseline alone,
-PKDDEM_KERNEL_ONLY=1, as valgrind does not decode every x86-64-v3 instruction of theirs) and runs
-ssdem's contact blocks as the x86-64-v3 build where the CPU has AVX2 (valgrind has no AVX-512),
-else generic. The wheel's MPICH (UCX) reports errors of its own at start-up; they are left out,
-since no frame of theirs is in pkddem. Each LAMMPS process writes its report to
-tests/integration/work/memcheck/vg.PID."""
+It builds build-memcheck/ (or --build DIR): Release with -g, the gravity kernels built as their
+baseline alone (PKDDEM_KERNEL_ONLY=1: valgrind does not decode every x86-64-v3 instruction of
+theirs); ssdem's contact blocks run as the x86-64-v3 build where the CPU has AVX2 (valgrind has
+no AVX-512), else generic. The wheel's MPICH (UCX) reports errors of its own at start-up; they
+are left out, since no frame of theirs is in pkddem. Each process under valgrind (LAMMPS, and
+bin/lmp's shell before it) writes its report to tests/integration/work/memcheck/vg.PID."""
 
 import argparse
 import os
@@ -42,7 +42,8 @@ def build(folder):
 
 def our_sources():
     """The file names of pkddem's sources, as valgrind prints them in a frame ("(file.cpp:12)")."""
-    names = [p.name for p in (ROOT / "src" / "USER-PKDDEM").rglob("*") if p.suffix in (".cpp", ".h")]
+    names = [p.name for p in (ROOT / "src" / "USER-PKDDEM").rglob("*")
+             if p.suffix in (".cpp", ".h")]
     return re.compile(r"\((?:%s):\d+\)" % "|".join(map(re.escape, names)))
 
 
@@ -84,7 +85,7 @@ def main():
     errors = our_errors(reports, our_sources())
     for name, head in errors:
         print(f"\n-- {name}\n{head}")
-    print(f"\n{len(reports)} LAMMPS processes under memcheck; {len(errors)} memory errors in "
+    print(f"\n{len(reports)} processes under memcheck; {len(errors)} memory errors in "
           f"pkddem's code; tests failed under memcheck: {', '.join(failed) or 'none'}")
     sys.exit(1 if errors or failed else 0)
 
