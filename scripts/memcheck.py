@@ -23,6 +23,8 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+from benchlib import cpu_flags  # noqa: E402
 REPORTS = ROOT / "tests" / "integration" / "work" / "memcheck"
 # one or two quick tests per style: the contact law and its single(), friction, restarts, hsdem
 # with walls, gravity's and the walls' stress cases (1 and 2 ranks)
@@ -69,9 +71,8 @@ def main():
     REPORTS.mkdir(parents=True, exist_ok=True)
     for old in REPORTS.glob("vg.*"):
         old.unlink()
-    flags = open("/proc/cpuinfo").read()
     env = dict(os.environ, PKDDEM_BUILD=str(args.build), PKDDEM_TIMEOUT_SCALE="40",
-               PKDDEM_BATCH_BUILD="x86-64-v3" if " avx2 " in flags else "generic",
+               PKDDEM_BATCH_BUILD="x86-64-v3" if "avx2" in cpu_flags() else "generic",
                PKDDEM_LMP_PREFIX=shlex.join([
                    "valgrind", "--tool=memcheck", "--trace-children=yes", "--track-origins=yes",
                    "--num-callers=40", "--error-limit=no", f"--log-file={REPORTS}/vg.%p"]))
